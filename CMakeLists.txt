@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(adaptive_autonomy)
+
+find_package(catkin REQUIRED COMPONENTS geometry_msgs message_generation nav_msgs std_msgs)
+
+catkin_python_setup()
+
+add_message_files(FILES
+  Bid.msg
+  ChannelStats.msg
+  Conflict.msg
+  IdStamp.msg
+  IdStampArray.msg
+  IdVal.msg
+  IdValArray.msg
+  LinkStats.msg
+  StateRelay.msg
+  Task.msg
+  TaskStatus.msg
+)
+add_service_files(FILES Cost.srv)
+generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
+
+catkin_package(CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs std_msgs)
+
+# Node executables keep the thesis's node names (misspellings fixed).
+set(NODE_SCRIPTS nodes/clock nodes/globalsync nodes/movetogoal nodes/vehicle_simulator scripts/run_scenario analysis/analyse_bag)
+
+catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_run_tests_target(pytest unit pytest-unit.xml
+    COMMAND "/usr/bin/python3 -m pytest -q ${PROJECT_SOURCE_DIR}/test/unit --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml")
+  file(GLOB ROSTESTS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
+  foreach(T ${ROSTESTS})
+    add_rostest(${T})
+  endforeach()
+endif()

@@ -1,0 +1,5 @@
+# Every node the scenario launches, by agent kind; the clock starts sim time once all of them
+# report ready. test/rostest/launch_up checks that this list matches what actually runs.
+robot: [movetogoal]
+base: []
+global: [globalsync, vehicle_simulator]

@@ -1,0 +1,3 @@
+# Values per agent from one sender (B.3.1 idval array).
+string id
+IdVal[] data

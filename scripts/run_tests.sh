@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Every test: unit tests (no master), integration tests through scripts/run_scenario, and every
+# rostest in test/rostest. Exits non-zero if any fails; catkin_make run_tests would not.
+# Usage: scripts/run_tests.sh [rostest-name-filter]
+set -u
+repo=$(cd "$(dirname "$0")/.." && pwd)
+cd "$repo"
+export PATH=/usr/bin:$PATH
+# shellcheck disable=SC1091
+source build/setup.bash
+results="$repo/build/test_results"
+mkdir -p "$results"
+passed=0; failed=0; failures=()
+
+suite() {   # name, command...
+  local name=$1; shift
+  echo "=== $name"
+  if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); failures+=("$name"); fi
+}
+
+filter=${1:-}
+if [ -z "$filter" ]; then
+  suite unit /usr/bin/python3 -m pytest -q -p no:cacheprovider test/unit --junitxml="$results/unit.xml"
+  suite integration /usr/bin/python3 -m pytest -q -p no:cacheprovider test/integration --junitxml="$results/integration.xml"
+fi
+for t in test/rostest/*.test; do
+  name=$(basename "$t" .test)
+  [ -n "$filter" ] && [[ "$name" != *$filter* ]] && continue
+  suite "rostest $name" rostest --text adaptive_autonomy "$name.test"
+done
+
+echo
+[ ${#failures[@]} -gt 0 ] && echo "failed suites: ${failures[*]}"
+echo "suites: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]

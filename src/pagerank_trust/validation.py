@@ -1,0 +1,93 @@
+"""Checks for arrays received from other agents (IdValArray, IdStampArray), which are untrusted.
+
+Each check returns (ok, reason): reason is '' when ok, otherwise a short fixed string that a node
+can count drops by (nodeutil.DropCounter) without echoing attacker-controlled text. The checks
+never raise on bad content.
+"""
+import math
+
+# Reasons, kept as constants so that nodes and tests agree on the spelling.
+EMPTY_SENDER = 'empty sender'
+UNKNOWN_SENDER = 'unknown sender'
+TOO_MANY = 'too many entries'
+EMPTY_ID = 'empty id'
+UNKNOWN_ID = 'unknown id'
+DUPLICATE_ID = 'duplicate id'
+NOT_A_NUMBER = 'value not a number'
+NON_FINITE = 'non-finite value'
+NEGATIVE = 'negative value'
+IN_FUTURE = 'stamp in the future'
+
+
+def _as_float(value):
+    # bool is an int subclass but never a meaningful value or stamp here.
+    if isinstance(value, bool):
+        return None
+    try:
+        return float(value)
+    except (TypeError, ValueError, OverflowError):
+        return None
+
+
+def _check_common(sender, pairs, known_agents, max_len):
+    """Checks shared by both array kinds; returns a reason or ''."""
+    if not isinstance(sender, str) or not sender:
+        return EMPTY_SENDER
+    if known_agents is not None and sender not in known_agents:
+        return UNKNOWN_SENDER
+    if len(pairs) > max_len:
+        return TOO_MANY
+    seen = set()
+    for agent, _ in pairs:
+        if not isinstance(agent, str) or not agent:
+            return EMPTY_ID
+        if known_agents is not None and agent not in known_agents:
+            return UNKNOWN_ID
+        if agent in seen:
+            return DUPLICATE_ID
+        seen.add(agent)
+    return ''
+
+
+def validate_idvals(sender, pairs, known_agents=None, max_len=64):
+    """Check an IdValArray from `sender` given as a list of (id, value) pairs.
+
+    Rejects: empty sender; sender or any id not in `known_agents` (when given); more than
+    `max_len` entries; empty or non-string id; duplicate id; value that is not a number, NaN,
+    infinite or negative. An empty array is valid (an agent that trusts nobody).
+    """
+    reason = _check_common(sender, pairs, known_agents, max_len)
+    if reason:
+        return False, reason
+    for _, value in pairs:
+        value = _as_float(value)
+        if value is None:
+            return False, NOT_A_NUMBER
+        if not math.isfinite(value):
+            return False, NON_FINITE
+        if value < 0.0:
+            return False, NEGATIVE
+    return True, ''
+
+
+def validate_stamps(sender, pairs, known_agents=None, max_len=64, now=None, max_future=60.0):
+    """Check an IdStampArray from `sender` given as a list of (id, stamp seconds) pairs.
+
+    Same id checks as validate_idvals; each stamp must be a finite number >= 0 and, when `now` is
+    given, no more than `max_future` seconds ahead of it (a clock far ahead would make every
+    relay look unnecessary).
+    """
+    reason = _check_common(sender, pairs, known_agents, max_len)
+    if reason:
+        return False, reason
+    for _, stamp in pairs:
+        stamp = _as_float(stamp)
+        if stamp is None:
+            return False, NOT_A_NUMBER
+        if not math.isfinite(stamp):
+            return False, NON_FINITE
+        if stamp < 0.0:
+            return False, NEGATIVE
+        if now is not None and stamp > float(now) + max_future:
+            return False, IN_FUTURE
+    return True, ''

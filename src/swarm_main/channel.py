@@ -1,0 +1,201 @@
+"""The acoustic channel model behind globalsync (thesis 7.1, B.1.2). No ROS in here.
+
+Every directed pair of agents (src, dst) is a full-duplex link with its own FIFO queue, an
+intentional bottleneck as in the thesis:
+
+* A message occupies its link for ``bits / bps`` seconds, where ``bps`` is the link's bit rate
+  when the message starts transmitting. Messages queue behind each other: the next one starts
+  when the link is free.
+* It then arrives after the propagation delay ``distance / sound_speed`` (1500 m/s in water).
+* The bit rate is ``max_bps`` up to ``min_dist``, falls linearly to 0 at ``max_dist``, and is 0
+  beyond it. ``max_bps`` may be ``inf`` (Test 1): then the link takes no time.
+* The loss probability is 0 up to ``min_dist`` and rises linearly to ``max_loss`` at
+  ``max_dist``. Beyond ``max_dist`` nothing gets through: a message that starts there is dropped.
+* Loss draws come from one seeded generator per link, so the n-th message on a link meets the
+  same draw in every run with the same seed, whatever the interleaving with other links.
+
+Times are floats in seconds, passed in. Distances are evaluated when a message starts
+transmitting (the model is exact for static distances; robots move a few cm per packet).
+"""
+import heapq
+import math
+import random
+import zlib
+from collections import deque
+
+from swarm_main.params import ParamError, check
+
+SOUND_SPEED = 1500.0  # m/s, speed of sound in sea water
+
+
+class LinkModel(object):
+    """Distance -> bit rate and loss probability, the thesis's linear model."""
+
+    def __init__(self, min_dist, max_dist, max_bps, max_loss=0.0):
+        self.min_dist = check('min_dist', min_dist, float, low=0.0, allow_inf=True)
+        self.max_dist = check('max_dist', max_dist, float, low=0.0, allow_inf=True)
+        self.max_bps = check('max_bps', max_bps, float, low=0.0, low_open=True, allow_inf=True)
+        self.max_loss = check('max_loss', max_loss, float, low=0.0, high=1.0)
+        if self.min_dist > self.max_dist:
+            raise ParamError("parameter min_dist: invalid value %r (must be <= max_dist %r)"
+                             % (min_dist, max_dist))
+
+    def _fraction_beyond_min(self, distance):
+        """0 at or below min_dist, 1 at max_dist, linear between."""
+        if distance <= self.min_dist:
+            return 0.0
+        if distance >= self.max_dist:
+            return 1.0
+        return (distance - self.min_dist) / (self.max_dist - self.min_dist)
+
+    def in_range(self, distance):
+        return distance <= self.min_dist or distance < self.max_dist
+
+    def bps(self, distance):
+        if not self.in_range(distance):
+            return 0.0
+        return self.max_bps * (1.0 - self._fraction_beyond_min(distance))
+
+    def loss(self, distance):
+        if not self.in_range(distance):
+            return 1.0
+        return self.max_loss * self._fraction_beyond_min(distance)
+
+
+class Delivery(object):
+    """A message that reached its destination."""
+    __slots__ = ('src', 'dst', 'topic', 'payload', 'nbytes', 'sent', 'arrival')
+
+    def __init__(self, src, dst, topic, payload, nbytes, sent, arrival):
+        self.src, self.dst, self.topic, self.payload = src, dst, topic, payload
+        self.nbytes, self.sent, self.arrival = nbytes, sent, arrival
+
+    def __repr__(self):
+        return 'Delivery(%s->%s %s %dB sent=%.6f arrival=%.6f)' % (
+            self.src, self.dst, self.topic, self.nbytes, self.sent, self.arrival)
+
+
+class TopicStats(object):
+    """Counters for one (link, topic); latency is arrival - send time of delivered messages."""
+    __slots__ = ('offered_msgs', 'offered_bytes', 'delivered_msgs', 'delivered_bytes',
+                 'dropped_msgs', 'dropped_bytes', 'queued', 'latency_sum', 'latency_max')
+
+    def __init__(self):
+        for name in self.__slots__:
+            setattr(self, name, 0)
+        self.latency_sum = 0.0
+        self.latency_max = 0.0
+
+    @property
+    def mean_latency(self):
+        return self.latency_sum / self.delivered_msgs if self.delivered_msgs else 0.0
+
+
+class _Link(object):
+    __slots__ = ('queue', 'busy_until', 'rng')
+
+    def __init__(self, rng):
+        self.queue = deque()   # (sent, topic, payload, nbytes)
+        self.busy_until = -math.inf
+        self.rng = rng
+
+
+class Channel(object):
+    """FIFO links between agents. Call send() when a message is offered and advance(now) often;
+    advance returns the deliveries due by `now`, in arrival order."""
+
+    def __init__(self, agents, model, distance, seed=0, sound_speed=SOUND_SPEED):
+        """agents: names; model: LinkModel; distance(a, b) -> metres, called at transmit start."""
+        if len(set(agents)) != len(agents):
+            raise ParamError("parameter agents: invalid value %r (duplicate names)" % (agents,))
+        self.agents = list(agents)
+        self.model = model
+        self.distance = distance
+        self.sound_speed = sound_speed
+        self.links = {}
+        for src in self.agents:
+            for dst in self.agents:
+                if src != dst:
+                    # crc32, not hash(): str hashes change between processes.
+                    link_seed = zlib.crc32(('%d/%s/%s' % (seed, src, dst)).encode())
+                    self.links[(src, dst)] = _Link(random.Random(link_seed))
+        self.stats = {}          # (src, dst, topic) -> TopicStats
+        self._in_flight = []     # heap of (arrival, seq, Delivery)
+        self._seq = 0
+
+    def _stats(self, src, dst, topic):
+        key = (src, dst, topic)
+        s = self.stats.get(key)
+        if s is None:
+            s = self.stats[key] = TopicStats()
+        return s
+
+    def send(self, src, topic, payload, nbytes, now, dst=None):
+        """Offer a message from `src` to every other agent (or only to `dst`)."""
+        if src not in self.agents:
+            raise KeyError(src)
+        targets = [dst] if dst is not None else [a for a in self.agents if a != src]
+        for d in targets:
+            link = self.links[(src, d)]
+            link.queue.append((now, topic, payload, nbytes))
+            s = self._stats(src, d, topic)
+            s.offered_msgs += 1
+            s.offered_bytes += nbytes
+            s.queued += 1
+        self._start_transmissions(now)
+
+    def _start_transmissions(self, now):
+        for (src, dst), link in self.links.items():
+            while link.queue:
+                sent, topic, payload, nbytes = link.queue[0]
+                start = max(sent, link.busy_until)
+                if start > now:
+                    break
+                link.queue.popleft()
+                s = self._stats(src, dst, topic)
+                s.queued -= 1
+                dist = self.distance(src, dst)
+                # Unknown position (no odometry yet) counts as out of range.
+                bps = self.model.bps(dist) if math.isfinite(dist) else 0.0
+                # The draw is taken for every message, so the sequence per link stays aligned.
+                draw = link.rng.random()
+                if bps <= 0.0:
+                    s.dropped_msgs += 1
+                    s.dropped_bytes += nbytes
+                    continue
+                tx = 0.0 if math.isinf(bps) else nbytes * 8.0 / bps
+                link.busy_until = start + tx
+                if draw < self.model.loss(dist):
+                    s.dropped_msgs += 1
+                    s.dropped_bytes += nbytes
+                    continue
+                arrival = start + tx + dist / self.sound_speed
+                self._seq += 1
+                heapq.heappush(self._in_flight, (arrival, self._seq,
+                                                 Delivery(src, dst, topic, payload, nbytes, sent, arrival)))
+
+    def advance(self, now):
+        """Start what can start by `now` and return every delivery with arrival <= now."""
+        self._start_transmissions(now)
+        out = []
+        while self._in_flight and self._in_flight[0][0] <= now:
+            _, _, d = heapq.heappop(self._in_flight)
+            s = self._stats(d.src, d.dst, d.topic)
+            s.delivered_msgs += 1
+            s.delivered_bytes += d.nbytes
+            latency = d.arrival - d.sent
+            s.latency_sum += latency
+            s.latency_max = max(s.latency_max, latency)
+            out.append(d)
+        return out
+
+    def next_event(self):
+        """Earliest future time at which something happens, or None (for efficient timers)."""
+        times = [a for a, _, _ in self._in_flight[:1]]
+        for link in self.links.values():
+            if link.queue:
+                times.append(max(link.queue[0][0], link.busy_until))
+        return min(times) if times else None
+
+    def queue_length(self, src, dst):
+        return len(self.links[(src, dst)].queue)
