@@ -24,7 +24,17 @@ generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
 catkin_package(CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs std_msgs)
 
 # Node executables keep the thesis's node names (misspellings fixed).
-set(NODE_SCRIPTS nodes/clock nodes/globalsync nodes/movetogoal nodes/vehicle_simulator scripts/run_scenario analysis/analyse_bag)
+set(NODE_SCRIPTS
+  nodes/clock
+  nodes/globalsync
+  nodes/localstatemessage
+  nodes/movetogoal
+  nodes/mypagerank
+  nodes/statemessagemanagement
+  nodes/trust
+  nodes/trusttimespagerank
+  nodes/vehicle_simulator
+  scripts/run_scenario analysis/analyse_bag)
 
 catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

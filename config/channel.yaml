@@ -11,8 +11,8 @@ min_dist: .inf       # m: full rate up to here
 max_dist: .inf       # m: rate falls linearly to 0 here; nothing gets through beyond
 max_bps: .inf        # bit/s at or below min_dist
 max_loss: 0.0        # loss probability at max_dist (0 at min_dist, linear between)
+max_queue: 20        # messages waiting per link; a full queue drops new ones (0 = unbounded)
 seed: 0              # loss draws; the same seed drops the same packets
-fixed_positions:     # agents without odometry
-  BASE: [0.0, 0.0, 0.0]
+fixed_positions: {}  # agents without odometry other than BASE (which is at /base_position)
 tick: 0.05           # sim s between channel updates (bounded below by the clock step)
 stats_period: 1.0    # sim s between /channel/stats messages

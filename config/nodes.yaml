@@ -1,5 +1,5 @@
 # Every node the scenario launches, by agent kind; the clock starts sim time once all of them
 # report ready. test/rostest/launch_up checks that this list matches what actually runs.
-robot: [movetogoal]
-base: []
+robot: [localstatemessage, statemessagemanagement, trust, trusttimespagerank, mypagerank, movetogoal]
+base: [localstatemessage, statemessagemanagement, trust, trusttimespagerank, mypagerank]
 global: [globalsync, vehicle_simulator]

@@ -8,10 +8,23 @@
     <param name="agent_name" value="$(arg agent)"/>
 
     <!-- SECTION swarm_main (owner: foundation) -->
+    <node pkg="adaptive_autonomy" type="localstatemessage" name="localstatemessage" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/state_sync.yaml"/>
+    </node>
+    <node pkg="adaptive_autonomy" type="statemessagemanagement" name="statemessagemanagement" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/state_sync.yaml"/>
+    </node>
     <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="movetogoal" name="movetogoal" required="true"/>
     <!-- END SECTION swarm_main -->
 
     <!-- SECTION pagerank_trust (owner: state sync / trust / PageRank) -->
+    <node pkg="adaptive_autonomy" type="trust" name="trust" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/trust.yaml"/>
+    </node>
+    <node pkg="adaptive_autonomy" type="trusttimespagerank" name="trusttimespagerank" required="true"/>
+    <node pkg="adaptive_autonomy" type="mypagerank" name="mypagerank" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/trust.yaml"/>
+    </node>
     <!-- END SECTION pagerank_trust -->
 
     <!-- SECTION task_allocation (owner: mission) -->

@@ -14,7 +14,7 @@
 
   <param name="/use_sim_time" value="true"/>
   <param name="/robot_count" value="$(arg agents)"/>
-  <param name="/base_name" value="BASE"/>
+  <rosparam command="load" file="$(find adaptive_autonomy)/config/scenario.yaml"/>
   <rosparam command="load" ns="/scenario/nodes" file="$(find adaptive_autonomy)/config/nodes.yaml"/>
   <param name="/scenario/channel" value="$(arg channel)"/>
   <param name="/scenario/seed" value="$(arg seed)"/>

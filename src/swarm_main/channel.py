@@ -11,6 +11,8 @@ intentional bottleneck as in the thesis:
   beyond it. ``max_bps`` may be ``inf`` (Test 1): then the link takes no time.
 * The loss probability is 0 up to ``min_dist`` and rises linearly to ``max_loss`` at
   ``max_dist``. Beyond ``max_dist`` nothing gets through: a message that starts there is dropped.
+* A link holds at most ``max_queue`` waiting messages (0 = unbounded); a message offered to a
+  full queue is dropped (drop-tail), so a saturated link keeps a bounded delay.
 * Loss draws come from one seeded generator per link, so the n-th message on a link meets the
   same draw in every run with the same seed, whatever the interleaving with other links.
 
@@ -104,8 +106,10 @@ class Channel(object):
     """FIFO links between agents. Call send() when a message is offered and advance(now) often;
     advance returns the deliveries due by `now`, in arrival order."""
 
-    def __init__(self, agents, model, distance, seed=0, sound_speed=SOUND_SPEED):
-        """agents: names; model: LinkModel; distance(a, b) -> metres, called at transmit start."""
+    def __init__(self, agents, model, distance, seed=0, sound_speed=SOUND_SPEED, max_queue=0):
+        """agents: names; model: LinkModel; distance(a, b) -> metres, called at transmit start;
+        max_queue: waiting messages per link, 0 = unbounded."""
+        self.max_queue = check('max_queue', max_queue, int, low=0)
         if len(set(agents)) != len(agents):
             raise ParamError("parameter agents: invalid value %r (duplicate names)" % (agents,))
         self.agents = list(agents)
@@ -137,10 +141,14 @@ class Channel(object):
         targets = [dst] if dst is not None else [a for a in self.agents if a != src]
         for d in targets:
             link = self.links[(src, d)]
-            link.queue.append((now, topic, payload, nbytes))
             s = self._stats(src, d, topic)
             s.offered_msgs += 1
             s.offered_bytes += nbytes
+            if self.max_queue and len(link.queue) >= self.max_queue:
+                s.dropped_msgs += 1
+                s.dropped_bytes += nbytes
+                continue
+            link.queue.append((now, topic, payload, nbytes))
             s.queued += 1
         self._start_transmissions(now)
 

@@ -156,3 +156,14 @@ def test_unlimited_channel_delivers_after_propagation_only():
     out = ch.advance(1.0 + 30.0 / SOUND_SPEED)
     assert [d.payload for d in out] == list(range(5))
     assert all(d.arrival == pytest.approx(1.02) for d in out)
+
+
+def test_full_queue_drops_tail_and_bounds_delay():
+    # 125 B at 1000 bps = 1 s each; at most 2 may wait behind the one transmitting.
+    ch = Channel(['a', 'b'], LinkModel(7, 20, 1000), fixed_distance(0.0), max_queue=2)
+    for i in range(6):
+        ch.send('a', 't', i, 125, now=0.0)
+    out = ch.advance(100.0)
+    assert [d.payload for d in out] == [0, 1, 2]
+    s = ch.stats[('a', 'b', 't')]
+    assert (s.offered_msgs, s.delivered_msgs, s.dropped_msgs, s.dropped_bytes) == (6, 3, 3, 375)

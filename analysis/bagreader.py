@@ -1,0 +1,270 @@
+"""Read a recorded run (rosbag) into plain data for ``analysis.metrics``.
+
+``read_run(path)`` returns a ``RunData`` of lists and dicts; nothing of it refers to ROS types.
+Times are the bag's message times (sim time) in seconds relative to the bag start.
+
+A bag from a run that was stopped early has no index: ``rosbag record`` leaves
+``NAME.bag.active``, and a recorder killed while closing leaves a ``.bag`` whose index is cut
+off. Such a file is copied to a temporary directory and the copy is reindexed with rosbag's
+Python API (what ``rosbag reindex`` does); the original is never modified. A chunk that was
+being written when the recorder stopped is lost, as with ``rosbag reindex``.
+
+Topics read (agents are BASE, robot1..robotN; everything per agent is under /<agent>/):
+
+=========================  ==============================  ==================================
+topic                      type                            RunData field
+=========================  ==============================  ==================================
+/<robot>/odom              nav_msgs/Odometry               odom {robot: [(t, x, y, z)]}
+/<robot>/battery           std_msgs/Int32                  battery {robot: [(t, v)]}
+/<agent>/MyPagerank        std_msgs/Float32                pagerank {agent: [(t, v)]}
+/<agent>/TrustTable        adaptive_autonomy/IdValArray    trust {agent: [(t, {other: v})]}
+/<robot>/task_utility      std_msgs/Float32                task_utility {robot: [(t, v)]}
+/<robot>/plan_utility      std_msgs/Float32                plan_utility {robot: [(t, v)]}
+/<agent>/bid               adaptive_autonomy/Bid           bids [record]
+/<agent>/conflict          adaptive_autonomy/Conflict      conflicts [record]
+/<agent>/taskstatus        adaptive_autonomy/TaskStatus    taskstatus [record]
+/channel/stats             adaptive_autonomy/ChannelStats  channel_links [last per link/topic]
+/<agent>/mission_status    std_msgs/String                 mission_status [(t, text)]
+/scenario                  std_msgs/String (YAML)          scenario (dict or None)
+=========================  ==============================  ==================================
+"""
+import contextlib
+import logging
+import os
+import shutil
+import struct
+import tempfile
+from dataclasses import dataclass, field
+
+import rosbag
+import yaml
+
+from analysis.metrics import sort_agents
+
+log = logging.getLogger('rosout')
+
+_SERIES_TOPICS = {'MyPagerank': 'pagerank', 'battery': 'battery',
+                  'task_utility': 'task_utility', 'plan_utility': 'plan_utility'}
+_LINK_FIELDS = ('offered_msgs', 'offered_bytes', 'delivered_msgs', 'delivered_bytes',
+                'dropped_msgs', 'dropped_bytes', 'queue_length')
+_LINK_FLOATS = ('mean_latency', 'max_latency', 'distance', 'bps')
+
+
+@dataclass
+class RunData:
+    """Everything the analysis needs from one bag, as plain Python data."""
+    source: str
+    name: str
+    reindexed: bool = False
+    start_time: float = 0.0        # bag start, absolute sim time in seconds
+    duration: float = 0.0          # bag end - bag start
+    message_count: int = 0         # all messages in the bag, read or not
+    agents: list = field(default_factory=list)
+    robots: list = field(default_factory=list)
+    pagerank: dict = field(default_factory=dict)
+    trust: dict = field(default_factory=dict)
+    odom: dict = field(default_factory=dict)
+    battery: dict = field(default_factory=dict)
+    task_utility: dict = field(default_factory=dict)
+    plan_utility: dict = field(default_factory=dict)
+    bids: list = field(default_factory=list)
+    conflicts: list = field(default_factory=list)
+    taskstatus: list = field(default_factory=list)
+    channel_links: list = field(default_factory=list)
+    channel_messages: int = 0
+    channel_last_time: float = None  # time of the last /channel/stats (the counters' end)
+    mission_status: list = field(default_factory=list)
+    scenario: dict = None
+    scenario_text: str = None
+
+
+def bag_name(path):
+    """'/x/test2.bag.active' -> 'test2'."""
+    base = os.path.basename(path.rstrip('/'))
+    for suffix in ('.active', '.bag'):
+        if base.endswith(suffix):
+            base = base[:-len(suffix)]
+    return base
+
+
+def find_bags(folder):
+    """Every *.bag and *.bag.active in ``folder`` (not recursive), sorted.
+
+    ``x.bag.active`` is skipped when ``x.bag`` exists (the recorder finished it), and
+    ``*.orig.bag`` backups left by ``rosbag reindex`` are skipped.
+    """
+    names = sorted(os.listdir(folder))
+    out = []
+    for n in names:
+        p = os.path.join(folder, n)
+        if not os.path.isfile(p) or n.endswith('.orig.bag'):
+            continue
+        if n.endswith('.bag') or (n.endswith('.bag.active') and n[:-len('.active')] not in names):
+            out.append(p)
+    return out
+
+
+def _is_indexed(path):
+    try:
+        with rosbag.Bag(path, 'r'):
+            return True
+    except rosbag.ROSBagUnindexedException:
+        return False
+
+
+def header_index_pos(path):
+    """The ``index_pos`` field of a v2.0 bag's file header: where the index starts, 0 while the
+    bag is being recorded. None if the file is not a readable v2.0 bag header."""
+    with open(path, 'rb') as f:
+        if f.readline() != b'#ROSBAG V2.0\n':
+            return None
+        raw = f.read(4)
+        if len(raw) < 4:
+            return None
+        header = f.read(struct.unpack('<I', raw)[0])
+    i = 0
+    while i + 4 <= len(header):
+        n = struct.unpack('<I', header[i:i + 4])[0]
+        name, _, value = header[i + 4:i + 4 + n].partition(b'=')
+        if name == b'index_pos' and len(value) == 8:
+            return struct.unpack('<Q', value)[0]
+        i += 4 + n
+    return None
+
+
+def reindex_copy(path, workdir):
+    """Copy ``path`` into ``workdir`` and reindex the copy; return the copy's path.
+
+    If the header says where the index starts but the index is damaged (recorder killed while
+    closing), the copy is cut there first: every chunk lies before it, and rosbag's reindex
+    would otherwise give up on the last chunk when it meets the broken index records.
+    """
+    copy = os.path.join(workdir, bag_name(path) + '.bag')
+    shutil.copyfile(path, copy)
+    index_pos = header_index_pos(copy)
+    if index_pos and index_pos < os.path.getsize(copy):
+        with open(copy, 'r+b') as f:
+            f.truncate(index_pos)
+    bag = rosbag.Bag(copy, 'a', allow_unindexed=True)
+    try:
+        for _ in bag.reindex():
+            pass
+    except (rosbag.ROSBagEncryptNotSupportedException, rosbag.ROSBagEncryptException):
+        raise
+    except Exception as err:  # as `rosbag reindex`: keep every chunk read before the damage
+        log.warning('%s: reindex stopped early (%s); later data is lost', path, err)
+    finally:
+        bag.close()
+    return copy
+
+
+@contextlib.contextmanager
+def open_bag(path):
+    """Yield ``(rosbag.Bag, reindexed)``; an unindexed bag is read from a reindexed copy."""
+    if not os.path.isfile(path):
+        raise IOError('no such bag file: %s' % path)
+    if not path.endswith('.active') and _is_indexed(path):
+        with rosbag.Bag(path, 'r') as bag:
+            yield bag, False
+        return
+    workdir = tempfile.mkdtemp(prefix='analyse_bag_')
+    try:
+        log.info('%s is not indexed (run stopped early?); reading a reindexed copy', path)
+        copy = reindex_copy(path, workdir)
+        with rosbag.Bag(copy, 'r') as bag:
+            yield bag, True
+    finally:
+        shutil.rmtree(workdir, ignore_errors=True)
+
+
+_AGENT_TOPICS = set(_SERIES_TOPICS) | {'odom', 'TrustTable', 'bid', 'conflict', 'taskstatus',
+                                       'mission_status'}
+
+
+def _wanted(topic):
+    """Only the topics the analysis uses are deserialised (not the relayed in/ and out/ ones)."""
+    if topic in ('/scenario', '/channel/stats'):
+        return True
+    parts = _split(topic)
+    return parts is not None and parts[1] in _AGENT_TOPICS
+
+
+def _split(topic):
+    parts = topic.strip('/').split('/')
+    return parts if len(parts) == 2 else None
+
+
+def read_run(path):
+    """Read the bag at ``path`` (``.bag`` or ``.bag.active``) into a ``RunData``."""
+    run = RunData(source=os.path.abspath(path), name=bag_name(path))
+    links = {}
+    with open_bag(path) as (bag, reindexed):
+        run.reindexed = reindexed
+        if bag.get_message_count() == 0:
+            return run
+        t0 = bag.get_start_time()
+        run.start_time = t0
+        run.duration = bag.get_end_time() - t0
+        run.message_count = bag.get_message_count()
+        agents = set()
+        topics = [tp for tp in bag.get_type_and_topic_info().topics if _wanted(tp)]
+        for topic, msg, stamp in bag.read_messages(topics=topics):
+            t = stamp.to_sec() - t0
+            if topic == '/scenario':
+                run.scenario_text = msg.data
+                try:
+                    run.scenario = yaml.safe_load(msg.data)
+                except yaml.YAMLError as err:
+                    log.warning('/scenario is not valid YAML (%s)', err)
+                    run.scenario = None
+                if not isinstance(run.scenario, dict):
+                    run.scenario = None
+                continue
+            if topic == '/channel/stats':
+                run.channel_messages += 1
+                run.channel_last_time = t
+                for ln in msg.links:
+                    rec = {'src': ln.src, 'dst': ln.dst, 'topic': ln.topic}
+                    rec.update({f: int(getattr(ln, f)) for f in _LINK_FIELDS})
+                    rec.update({f: float(getattr(ln, f)) for f in _LINK_FLOATS})
+                    links[(ln.src, ln.dst, ln.topic)] = rec  # cumulative: the last one counts
+                continue
+            parts = _split(topic)
+            if parts is None:
+                continue
+            agent, name = parts
+            if name in _SERIES_TOPICS:
+                getattr(run, _SERIES_TOPICS[name]).setdefault(agent, []).append((t, float(msg.data)))
+            elif name == 'odom':
+                p = msg.pose.pose.position
+                run.odom.setdefault(agent, []).append((t, p.x, p.y, p.z))
+            elif name == 'TrustTable':
+                run.trust.setdefault(agent, []).append(
+                    (t, {iv.id: float(iv.value) for iv in msg.data}))
+            elif name == 'bid':
+                run.bids.append({'t': t, 'agent': agent, 'sender': msg.sender or agent,
+                                 'task': int(msg.id), 'auction': int(msg.auction),
+                                 'bid': float(msg.bid)})
+            elif name == 'conflict':
+                rec = {'t': t, 'agent': msg.agent or agent, 'task': int(msg.task)}
+                for side in ('winner', 'loser'):
+                    rec[side + '_owner'] = getattr(msg, side + '_owner')
+                    rec[side + '_decider'] = getattr(msg, side + '_decider')
+                    rec[side + '_authority'] = float(getattr(msg, side + '_authority'))
+                    rec[side + '_bid'] = float(getattr(msg, side + '_bid'))
+                run.conflicts.append(rec)
+            elif name == 'taskstatus':
+                run.taskstatus.append({'t': t, 'agent': agent, 'sender': msg.sender,
+                                       'task': int(msg.id), 'status': msg.status,
+                                       'owner': msg.owner, 'authority': float(msg.authority),
+                                       'bid': float(msg.bid)})
+            elif name == 'mission_status':
+                run.mission_status.append((t, msg.data))
+            else:
+                continue
+            agents.add(agent)
+    run.channel_links = [links[k] for k in sorted(links)]
+    run.agents = sort_agents(agents)
+    # Robots are the agents with a vehicle; BASE is never one, even if it publishes a position.
+    run.robots = sort_agents((set(run.odom) | set(run.task_utility) | set(run.battery)) - {'BASE'})
+    return run

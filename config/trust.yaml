@@ -1,0 +1,9 @@
+# trust, trusttimespagerank and mypagerank defaults (thesis 7.3, B.3).
+RewardExpiration: 30.0          # s: a trust reward counts for this long (B.3.2)
+external_contact_timeout: 5.0   # s: trust only agents we exchanged trust packets with lately
+base_trust: 1.0                 # constant trust every agent gives BASE (7.3.2)
+trust_rate: 0.5                 # Hz sim: TrustTable published (thesis: 0.5 Hz, 120 bps)
+damping: 0.85                   # PageRank d
+pagerank_rate: 1.0              # Hz sim: MyPagerank recomputed and published
+table_timeout: 0.0              # s: forget a sender's trust table after this; 0 = never
+max_entries: 64                 # longest IdValArray accepted from another agent

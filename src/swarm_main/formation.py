@@ -1,0 +1,41 @@
+"""Swarm-follow formation keeping (thesis B.1.6, C.4.5): with no task, a robot keeps a preset
+distance d0 to every other robot using a potential field with a cubic force function.
+
+Each neighbour at distance d pulls (d > d0) or pushes (d < d0) the robot along the unit vector
+towards it, with magnitude gain * |d - d0|^3; the signed force is gain * (d - d0)^3 * unit. The
+cube makes small deviations cheap (robots do not jitter around d0) and large ones dominant.
+Neighbours farther than `max_range` (if given) are ignored, and so is a neighbour at the robot's
+own position (no direction to push along). The goal is the robot's position plus the summed force
+clamped to length `max_step` (direction kept), so one goal update never moves the robot far.
+"""
+import numpy as np
+
+from swarm_main.params import check
+
+
+def formation_force(own_pos, neighbour_positions, d0, gain, max_range=None):
+    """Summed cubic potential-field force on the robot at `own_pos`, as a numpy vector."""
+    own = np.asarray(own_pos, dtype=float)
+    force = np.zeros_like(own)
+    for neighbour in neighbour_positions:
+        offset = np.asarray(neighbour, dtype=float) - own
+        distance = float(np.linalg.norm(offset))
+        if distance == 0.0 or (max_range is not None and distance > max_range):
+            continue
+        force += gain * (distance - d0) ** 3 * (offset / distance)
+    return force
+
+
+def formation_goal(own_pos, neighbour_positions, d0, gain, max_step, max_range=None):
+    """Goal position (tuple): own position + the formation force clamped to length max_step."""
+    d0 = check('d0', d0, float, low=0.0, low_open=True)
+    gain = check('gain', gain, float, low=0.0)
+    max_step = check('max_step', max_step, float, low=0.0, low_open=True)
+    if max_range is not None:
+        max_range = check('max_range', max_range, float, low=0.0, low_open=True, allow_inf=True)
+    force = formation_force(own_pos, neighbour_positions, d0, gain, max_range)
+    length = float(np.linalg.norm(force))
+    if length > max_step:
+        force *= max_step / length
+    return tuple(float(v) for v in np.asarray(own_pos, dtype=float) + force)
+

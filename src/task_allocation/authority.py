@@ -1,0 +1,137 @@
+"""Decision arbitration, the authority check (thesis 7.4, C.4.2).
+
+Every agent keeps a decision table: task -> Decision(owner, decider, authority, bid, stamp). The
+local auction and other agents send suggestions ("task T goes to owner O", decided by D, whose
+authority (PageRank) was A, on winning bid B). The rule, as in 7.4:
+
+* a suggestion for a task without a decision is accepted;
+* otherwise it replaces the decision only if its authority is strictly greater than the
+  authority of the decision it replaces (equal authority: the standing decision stays).
+
+One refinement, on by default (`allow_self_refresh`): a decider may refresh its own decision,
+whatever its current authority, provided the suggestion is not older than the decision. Why: the
+auction decides again every round, and a re-auctioned task (B.2.6) changes owner by the same
+decider. Without the refinement a decider whose PageRank fell since could not correct its own
+decision, and that stale decision would keep an authority the decider no longer has. With it, a
+refreshed decision carries the decider's current authority. The stamp condition keeps a late copy
+of an old suggestion from undoing a newer one.
+
+Conflicts (8.4): a suggestion from another decider that overturns a decision with a different
+owner produces a Conflict record: both owners, both deciders, both authorities, both bids, and the
+agent whose table changed (this one). A self-refresh is not a conflict (no authority decided it),
+and neither is a change of decider that keeps the owner (the agents agree).
+
+Completion is final: after `complete(task, by)` no suggestion changes the task's decision.
+
+Suggestions are untrusted: `check_suggestion` gives (ok, reason) with fixed reasons, and
+`propose` raises ValueError(reason) for one that fails it.
+"""
+import math
+from dataclasses import dataclass
+
+EMPTY_OWNER = 'empty owner'
+EMPTY_DECIDER = 'empty decider'
+BAD_AUTHORITY = 'authority not finite and >= 0'
+BAD_BID = 'bid not finite'
+BAD_STAMP = 'stamp not finite'
+
+
+@dataclass(frozen=True)
+class Decision:
+    owner: str
+    decider: str
+    authority: float
+    bid: float
+    stamp: float
+
+
+@dataclass(frozen=True)
+class Conflict:
+    """An overturned decision; the fields of Conflict.msg."""
+    stamp: float
+    agent: str
+    task: int
+    winner_owner: str
+    winner_decider: str
+    winner_authority: float
+    winner_bid: float
+    loser_owner: str
+    loser_decider: str
+    loser_authority: float
+    loser_bid: float
+
+
+def _finite(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def check_suggestion(owner, decider, authority, bid, stamp):
+    """(ok, reason) for a suggestion's fields; reason is '' when ok."""
+    if not isinstance(owner, str) or not owner:
+        return False, EMPTY_OWNER
+    if not isinstance(decider, str) or not decider:
+        return False, EMPTY_DECIDER
+    if not _finite(authority) or authority < 0:
+        return False, BAD_AUTHORITY
+    if not _finite(bid):
+        return False, BAD_BID
+    if not _finite(stamp):
+        return False, BAD_STAMP
+    return True, ''
+
+
+class DecisionTable:
+    """The decision table of agent `self_id`; see the module docstring for the rules.
+
+    Attributes: decisions (task -> Decision), completed (task -> completing agent),
+    conflicts (list of Conflict, in order).
+    """
+
+    def __init__(self, self_id, allow_self_refresh=True):
+        self.self_id = self_id
+        self.allow_self_refresh = allow_self_refresh
+        self.decisions = {}
+        self.completed = {}
+        self.conflicts = []
+
+    def propose(self, task, owner, decider, authority, bid, now):
+        """Offer a suggestion made at time `now` (its stamp) -> (accepted, Conflict or None)."""
+        ok, reason = check_suggestion(owner, decider, authority, bid, now)
+        if not ok:
+            raise ValueError(reason)
+        if task in self.completed:
+            return False, None
+        new = Decision(owner, decider, float(authority), float(bid), float(now))
+        old = self.decisions.get(task)
+        if old is None:
+            self.decisions[task] = new
+            return True, None
+        self_refresh = self.allow_self_refresh and decider == old.decider
+        if self_refresh:
+            if now < old.stamp:
+                return False, None
+        elif not authority > old.authority:
+            return False, None
+        self.decisions[task] = new
+        if self_refresh or owner == old.owner:
+            return True, None
+        conflict = Conflict(float(now), self.self_id, task, owner, decider, new.authority, new.bid,
+                            old.owner, old.decider, old.authority, old.bid)
+        self.conflicts.append(conflict)
+        return True, conflict
+
+    def complete(self, task, by):
+        """Mark a task completed by agent `by`; its decision is frozen from now on."""
+        self.completed.setdefault(task, by)
+
+    def decision(self, task):
+        """The current Decision, or None."""
+        return self.decisions.get(task)
+
+    def owner(self, task):
+        decision = self.decisions.get(task)
+        return decision.owner if decision else None
+
+    def tasks_of(self, owner):
+        """Uncompleted tasks decided for `owner`, ascending."""
+        return sorted(t for t, d in self.decisions.items() if d.owner == owner and t not in self.completed)

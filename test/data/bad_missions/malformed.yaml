@@ -1,0 +1,5 @@
+# Unbalanced bracket: not valid YAML.
+root: 0
+tasks:
+  - {id: 0, weight: 1.0, children: [10}
+  - {id: 10, weight: 1.0, position: [1, 1, -5]}

@@ -1,0 +1,3 @@
+# No tasks key.
+name: empty
+root: 0

@@ -1,0 +1,5 @@
+# Task 10 has weight 0.
+root: 0
+tasks:
+  - {id: 0, weight: 1.0, children: [10]}
+  - {id: 10, weight: 0, position: [1, 1, -5]}
