@@ -1,28 +1,36 @@
 # adaptive_autonomy: `make run` (the main job) and `make test` (every test). Both set up what is
-# missing first (scripts/setup.sh: Debian packages, then the catkin workspace in build/).
+# missing first (scripts/setup.sh: Debian packages, then the catkin workspace in build/.ws).
 SHELL := /bin/bash
 export PATH := /usr/bin:$(PATH)
 
+# Overridable: make run TEST=test4 SEED=3 AGENTS=3 SPEED=5 OUT=results/mine
 TEST ?= test2
 SEED ?= 0
 AGENTS ?= 3
 SPEED ?= 5
-DURATION ?= 600
 OUT ?= results/$(TEST)
+MISSION ?= $(CURDIR)/config/missions/default.yaml
+TIME_LIMIT ?= 3000
+SCENARIO_ARGS = agents:=$(AGENTS) seed:=$(SEED) speed:=$(SPEED) mission:=$(MISSION) time_limit:=$(TIME_LIMIT)
 
-.PHONY: all setup run test lint bench clean
+.PHONY: all setup run reproduce test lint bench clean
 all: run
 
 setup:
 	@bash scripts/setup.sh
 
-## Run a thesis test scenario and record it to $(OUT)/run.bag.
+## The main job: thesis Test 2 (or TEST=...) until the mission is verified or TIME_LIMIT sim
+## seconds pass; the bag, figures and report.md land in $(OUT)/.
 run: setup
-	@mkdir -p $(OUT)
-	@rm -f $(OUT)/run.bag $(OUT)/run.bag.active
-	source build/setup.bash && rosrun adaptive_autonomy run_scenario agents:=$(AGENTS) channel:=$(TEST) \
-	  seed:=$(SEED) speed:=$(SPEED) duration:=$(DURATION) bag:=$(abspath $(OUT))/run.bag
-	source build/setup.bash && rosbag info $(OUT)/run.bag
+	@bash scripts/experiment $(TEST) $(OUT) $(SCENARIO_ARGS)
+
+## Tests 1-4 the same way, then results/summary.md next to the thesis's numbers.
+reproduce: setup
+	@for t in test1 test2 test3 test4; do \
+	  bash scripts/experiment $$t results/$$t $(SCENARIO_ARGS) || echo "reproduce: $$t ended with status $$?"; \
+	done
+	@/usr/bin/python3 analysis/analyse_bag --summary results results/summary.md
+	@echo "reproduce: summary at results/summary.md"
 
 ## Every unit, integration and rostest test; non-zero if any fails.
 test: setup
@@ -31,6 +39,7 @@ test: setup
 lint: setup
 	catkin_lint -W2 --offline --strict build/.ws/src/adaptive_autonomy
 
+## 10 simulated minutes of 3-AUV Test 2 at speed factors 1, 5 and 10.
 bench: setup
 	source build/setup.bash && /usr/bin/python3 bench/bench_clock.py
 

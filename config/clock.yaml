@@ -3,3 +3,4 @@
 # sim step longer instead: 20 Hz wall at speed 5 is a 0.25 s sim step.
 tick_hz: 20.0
 wait_timeout: 240.0   # wall s to wait for every node before starting anyway
+progress_period: 10.0  # wall s between progress lines in the log (sim time, real-time factor, tasks)
