@@ -25,12 +25,20 @@ catkin_package(CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs std_msgs)
 
 # Node executables keep the thesis's node names (misspellings fixed).
 set(NODE_SCRIPTS
+  nodes/auction
+  nodes/authority
+  nodes/bidding
+  nodes/biddingstate
   nodes/clock
+  nodes/execution
   nodes/globalsync
   nodes/localstatemessage
   nodes/movetogoal
+  nodes/monitor
   nodes/mypagerank
   nodes/statemessagemanagement
+  nodes/swarmfollow
+  nodes/taskfeed
   nodes/trust
   nodes/trusttimespagerank
   nodes/vehicle_simulator

@@ -28,6 +28,29 @@
     <!-- END SECTION pagerank_trust -->
 
     <!-- SECTION task_allocation (owner: mission) -->
+    <!-- BASE: the mission file, command central's monitor. Robots: bidding, execution and
+         swarm-follow. Every agent: auction and authority check. Defaults: config/mission.yaml. -->
+    <node if="$(arg is_base)" pkg="adaptive_autonomy" type="taskfeed" name="taskfeed" required="true" output="screen">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+    </node>
+    <node if="$(arg is_base)" pkg="adaptive_autonomy" type="monitor" name="monitor" required="true" output="screen">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+    </node>
+    <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="bidding" name="bidding" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+    </node>
+    <node pkg="adaptive_autonomy" type="auction" name="auction" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+    </node>
+    <node pkg="adaptive_autonomy" type="authority" name="authority" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+    </node>
+    <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="execution" name="execution" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+    </node>
+    <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="swarmfollow" name="swarmfollow" required="true">
+      <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+    </node>
     <!-- END SECTION task_allocation -->
   </group>
 </launch>

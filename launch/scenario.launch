@@ -9,6 +9,8 @@
   <arg name="duration" default="600" doc="sim seconds until the launch ends by itself; 0 = never"/>
   <arg name="bag" default="" doc="path to record every topic to; empty = no recording"/>
   <arg name="tick_hz" default="20" doc="clock ticks per wall second"/>
+  <arg name="mission" default="$(find adaptive_autonomy)/config/missions/default.yaml" doc="mission file (task tree), see src/task_allocation/mission.py"/>
+  <arg name="time_limit" default="0" doc="sim seconds after which the mission monitor ends the run, MISSION NOT VERIFIED unless verified; 0 = none"/>
   <arg name="channel_file" default="$(eval channel if channel.endswith('.yaml') else find('adaptive_autonomy') + '/config/channels/' + channel + '.yaml')"/>
   <arg name="bag_path" value="$(eval bag if bag == '' or bag.startswith('/') else env('PWD') + '/' + bag)"/>
 
@@ -19,6 +21,8 @@
   <param name="/scenario/channel" value="$(arg channel)"/>
   <param name="/scenario/seed" value="$(arg seed)"/>
   <param name="/scenario/speed" value="$(arg speed)"/>
+  <param name="/scenario/mission" value="$(arg mission)"/>
+  <param name="/scenario/time_limit" value="$(arg time_limit)"/>
 
   <node pkg="adaptive_autonomy" type="clock" name="clock" required="true" output="screen">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/clock.yaml"/>
@@ -36,6 +40,11 @@
 
   <node pkg="adaptive_autonomy" type="vehicle_simulator" name="vehicle_simulator" required="true" output="screen">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/simulator.yaml"/>
+  </node>
+
+  <!-- The global bidding clock (B.2.4), a simulation convenience. -->
+  <node pkg="adaptive_autonomy" type="biddingstate" name="biddingstate" required="true">
+    <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
   </node>
 
   <include file="$(find adaptive_autonomy)/launch/robots.launch">

@@ -1,0 +1,82 @@
+"""The auction process of one agent (thesis B.2.6) without ROS.
+
+``Auctioneer`` combines an ``auction.AuctionBook`` (bids per round, winner rule, relay filter)
+with the agent's ``tasking.Tasking`` (which tasks are on the market, fed with Task messages and
+the accepted TaskStatus records of the agent's own authority check):
+
+* ``on_bid(bid)``: every bid, local or received, goes into the book. A bid that passes the relay
+  filter (it can still win, and is not a repeat) is queued for ``out/bid``.
+* ``next_relay(round)``: the relay queue is drained at a bounded rate by the node's timer, so a
+  burst of bids does not overflow the channel's link queues at once. Bids of rounds before
+  ``round`` are stale and are dropped from the queue; the queue holds at most ``max_outbox``
+  bids (the oldest goes first when it is full).
+* ``decide(round)``: at the start of the auction phase, every task that is on this agent's market
+  and got a bid in this round goes to its highest bid (``AuctionBook.winner``: ties go to the
+  bidder whose name sorts first). Each winner becomes a suggestion for the authority check.
+  Tasks that are assigned or completed as far as this agent knows are not decided again.
+* ``reauction_query(bid)``: True when a received bid from another robot is for a task this
+  agent owns and is higher than any bid already checked for that (round, task); the node then
+  asks its CostToSell service and releases the task if ``auction.should_reauction`` says so
+  (B.2.6). So one service call per better bid, not per copy of a relayed bid.
+"""
+from collections import deque
+
+from task_allocation.auction import AuctionBook
+from task_allocation.status import apply_to_tasking
+from task_allocation.messages import BoundedTasking
+
+
+class Auctioneer:
+    def __init__(self, self_id, max_outbox=50, max_tasks=4096):
+        self.self_id = self_id
+        self.max_outbox = max_outbox
+        self.book = AuctionBook()
+        self.tasking = BoundedTasking(max_tasks)
+        self._outbox = deque()
+        self._queried = {}             # (round, task) -> highest bid value checked for re-auction
+
+    def on_status(self, record):
+        apply_to_tasking(self.tasking, record)
+
+    def on_bid(self, bid):
+        """Store a bid and queue it for relaying if it passes the filter. Returns True if queued.
+        Raises ValueError(reason) for a bid that fails auction.check_bid."""
+        if not self.book.receive(bid):
+            return False
+        if len(self._outbox) >= self.max_outbox:
+            self._outbox.popleft()
+        self._outbox.append(bid)
+        return True
+
+    def next_relay(self, round_number):
+        """The next queued bid of round `round_number` or later, or None."""
+        while self._outbox:
+            bid = self._outbox.popleft()
+            if bid.round >= round_number:
+                return bid
+        return None
+
+    def decide(self, round_number):
+        """{task: winning Bid} for the tasks on this agent's market with bids in this round.
+        Also forgets bids of rounds before the previous one (bounded memory)."""
+        self.book.forget_before(round_number - 1)
+        self._queried = {k: v for k, v in self._queried.items() if k[0] >= round_number - 1}
+        out = {}
+        for task in self.tasking.market():
+            winner = self.book.winner(task, round_number)
+            if winner is not None:
+                out[task] = winner
+        return out
+
+    def reauction_query(self, bid):
+        """True if `bid` (from another bidder) is for a task this agent owns and beats every bid
+        checked for this (round, task) so far: the node should compare it with CostToSell."""
+        if bid.bidder == self.self_id or self.tasking.is_completed(bid.task):
+            return False
+        if self.tasking.owner(bid.task) != self.self_id:
+            return False
+        key = (bid.round, bid.task)
+        if key in self._queried and bid.value <= self._queried[key]:
+            return False
+        self._queried[key] = bid.value
+        return True

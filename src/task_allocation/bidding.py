@@ -1,0 +1,88 @@
+"""The bidding process of one robot (thesis B.2.5) without ROS.
+
+``Bidder`` holds the robot's ``tasking.Tasking`` (the tree and market as this robot knows them,
+fed with Task messages and the accepted TaskStatus records of its own authority check) and
+answers the questions the bidding node asks:
+
+* ``plan(position)``: the greedy execution plan of the tasks assigned to this robot
+  (``planning.greedy_plan``, 7.6.1) -> (order, plan utility, utilities).
+* ``bids(round, position)``: the bids this robot places now in auction round ``round``. Every
+  simple task on the market gets one bid per round: U(plan with it) - U(plan without it)
+  (``planning.bid_value``). A round's bids are made once; a task that appears on the market
+  during the bidding phase gets its bid when the node asks again. Only positive bids are placed
+  (a task that would lower the plan utility is not worth asking for; the greedy plan utility is
+  not monotone, see planning.py).
+* **Challenge (B.2.5).** When the authority check took a task away from this robot (a conflict
+  record whose loser is this robot and whose winner is another), the robot makes exactly one
+  challenge bid for it, in the next call to ``bids``, even though the task is not on the market
+  (``auction.ChallengeTracker``). The challenge is used up whether or not the bid is positive.
+* ``cost_to_sell(task, position)``: the CostToSell service, U(plan) - U(plan without the task).
+"""
+from task_allocation import planning
+from task_allocation.auction import ChallengeTracker
+from task_allocation.status import apply_to_tasking
+from task_allocation.messages import BoundedTasking
+
+
+class Bidder:
+    def __init__(self, self_id, min_distance=planning.DEFAULT_MIN_DISTANCE, max_tasks=4096):
+        self.self_id = self_id
+        self.min_distance = min_distance
+        self.tasking = BoundedTasking(max_tasks)
+        self.challenges = ChallengeTracker()
+        self._round = None
+        self._bid_this_round = set()
+
+    # -- inputs
+
+    def on_status(self, record):
+        """An accepted TaskStatus record of this agent's authority check."""
+        apply_to_tasking(self.tasking, record)
+        if self.tasking.is_completed(record.task) or self.tasking.owner(record.task) == self.self_id:
+            self.challenges.forget(record.task)
+
+    def on_conflict(self, task, winner_owner, loser_owner):
+        """A conflict logged by this agent's authority check: arm a challenge if we lost."""
+        if loser_owner == self.self_id and winner_owner != self.self_id:
+            self.challenges.taken_away(task)
+
+    # -- outputs
+
+    def allocated(self):
+        return self.tasking.assigned_to(self.self_id)
+
+    def plan(self, position):
+        """(order, plan utility, {task: utility}) of this robot's assigned tasks."""
+        return planning.greedy_plan(position, self.allocated(), self.min_distance)
+
+    def bids(self, round_number, position):
+        """[(task, value)] to place now in `round_number`: market tasks not bid on yet in this
+        round (positive values only), then pending challenges; ascending task ids each."""
+        if round_number != self._round:
+            self._round = round_number
+            self._bid_this_round = set()
+        allocated = self.allocated()
+        out = []
+        for task, data in self.tasking.market().items():
+            if task in self._bid_this_round:
+                continue
+            self._bid_this_round.add(task)
+            value = planning.bid_value(position, allocated, (task, data), self.min_distance)
+            if value > 0:
+                out.append((task, value))
+        for task in self.challenges.pending():
+            if self.tasking.is_completed(task) or self.tasking.owner(task) == self.self_id:
+                self.challenges.forget(task)
+                continue
+            data = self.tasking.planning_view([task]).get(task)
+            if data is None:
+                continue        # not known well enough yet; the challenge waits
+            self.challenges.should_challenge(task)
+            self._bid_this_round.add(task)
+            value = planning.bid_value(position, allocated, (task, data), self.min_distance)
+            if value > 0:
+                out.append((task, value))
+        return out
+
+    def cost_to_sell(self, task, position):
+        return planning.cost_to_sell(position, self.allocated(), task, self.min_distance)

@@ -1,0 +1,89 @@
+"""TaskStatus vocabulary (thesis B.2.1 taskstatus): decisions, completions and releases.
+
+One record says something about one task. Fields are those of TaskStatus.msg:
+
+* ``status``: ``"assigned"`` (a decision: task -> ``owner``), ``"completed"`` (``owner`` completed
+  it) or ``"released"`` (``owner`` gave it back to the market, B.2.6 re-auction).
+* ``sender``: the agent the record *originates* from: the decider of a decision, the completing
+  robot of a completion, the releasing owner of a release. Relays keep it unchanged (as Bid's
+  sender stays the bidder), so a decision keeps naming its decider however many hops it took.
+* ``stamp``: when the originator made it (seconds); relays keep it too.
+* ``authority``: the decider's PageRank when it decided (decisions; 0 otherwise). It is checked
+  as authority.check_suggestion does (finite, >= 0), not against 1: PageRank sums to 1 in
+  theory, but the distributed estimate of a real run can leave [0, 1] (see the report), and the
+  override rule only compares values.
+* ``bid``: the winning bid the decision was made on (decisions; 0 otherwise).
+
+``check_status`` validates a received record (untrusted input) with fixed reason strings, the
+convention of ``pagerank_trust.validation``. ``apply_to_tasking`` turns a record that the
+authority check has accepted into the market state of a ``tasking.Tasking``.
+"""
+import math
+from dataclasses import dataclass
+
+ASSIGNED = 'assigned'
+COMPLETED = 'completed'
+RELEASED = 'released'
+STATUSES = (ASSIGNED, COMPLETED, RELEASED)
+
+UINT32_MAX = 2 ** 32 - 1
+
+BAD_STATUS = 'unknown status'
+BAD_TASK = 'task id not a uint32'
+BAD_SENDER = 'unknown sender'
+BAD_OWNER = 'unknown owner'
+BAD_AUTHORITY = 'authority not finite and >= 0'
+BAD_BID = 'bid not finite'
+BAD_STAMP = 'stamp not finite'
+RELEASE_NOT_BY_OWNER = 'release not sent by its owner'
+
+
+@dataclass(frozen=True)
+class StatusRecord:
+    """The content of one TaskStatus message."""
+    task: int
+    status: str
+    sender: str
+    owner: str
+    authority: float
+    bid: float
+    stamp: float
+
+
+def _finite(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def check_status(record, known_agents):
+    """(ok, reason) for a received StatusRecord; reason is '' when ok.
+
+    ``known_agents``: the agent names of the scenario; sender and owner must be among them.
+    """
+    if record.status not in STATUSES:
+        return False, BAD_STATUS
+    if (not isinstance(record.task, int) or isinstance(record.task, bool)
+            or not 0 <= record.task <= UINT32_MAX):
+        return False, BAD_TASK
+    if record.sender not in known_agents:
+        return False, BAD_SENDER
+    if record.owner not in known_agents:
+        return False, BAD_OWNER
+    if not _finite(record.authority) or record.authority < 0.0:
+        return False, BAD_AUTHORITY
+    if not _finite(record.bid):
+        return False, BAD_BID
+    if not _finite(record.stamp):
+        return False, BAD_STAMP
+    if record.status == RELEASED and record.sender != record.owner:
+        return False, RELEASE_NOT_BY_OWNER
+    return True, ''
+
+
+def apply_to_tasking(tasking, record):
+    """Update a Tasking's market with an accepted record (from the local authority check)."""
+    if record.status == ASSIGNED:
+        tasking.mark_assigned(record.task, record.owner)
+    elif record.status == COMPLETED:
+        tasking.mark_completed(record.task)
+    elif record.status == RELEASED:
+        tasking.release(record.task)
