@@ -7,7 +7,7 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 cd "$repo"
 export PATH=/usr/bin:$PATH
 # shellcheck disable=SC1091
-source build/setup.bash
+set +u; source build/setup.bash; set -u   # ROS setup files read unset variables
 results="$repo/build/test_results"
 mkdir -p "$results"
 passed=0; failed=0; failures=()
