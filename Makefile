@@ -11,7 +11,7 @@ SPEED ?= 5
 OUT ?= results/$(TEST)
 MISSION ?= $(CURDIR)/config/missions/default.yaml
 TIME_LIMIT ?= 3000
-SCENARIO_ARGS = agents:=$(AGENTS) seed:=$(SEED) speed:=$(SPEED) mission:=$(MISSION) time_limit:=$(TIME_LIMIT)
+SCENARIO_ARGS = duration:=0 agents:=$(AGENTS) seed:=$(SEED) speed:=$(SPEED) mission:=$(MISSION) time_limit:=$(TIME_LIMIT)
 
 .PHONY: all setup run reproduce test lint bench clean
 all: run

@@ -3,6 +3,10 @@
 # Rates are in Hz of sim time. Channel budget (Test 2: 1 kbit/s per link, which the state and
 # trust traffic nearly fills on its own): a Task is ~70 B, a Bid ~30 B, a TaskStatus ~52 B.
 
+# --- every task-allocation node: at start-up, wait (wall s) until each subscription whose
+# publisher is part of the scenario is connected, re-subscribing if needed (task_allocation.wiring)
+wiring_timeout: 120.0
+
 # --- biddingstate: one auction round = bidding phase + auction phase (B.2.4). Slow on purpose
 # (thesis 9.3): a Test 2 link queues ~13 s of traffic, and bids must arrive before the auction.
 bid_period: 15.0        # s

@@ -17,6 +17,7 @@ from std_msgs.msg import String
 from adaptive_autonomy.msg import Conflict, TaskStatus
 from swarm_main.agents import agent_names
 from task_allocation.mission import load_mission
+from task_allocation.wiring import Wiring
 
 
 class MissionTest(unittest.TestCase):
@@ -53,12 +54,15 @@ class MissionTest(unittest.TestCase):
                 verdict['text'], verdict['sim'] = msg.data, rospy.get_time()
                 done.set()
 
-        subs = [rospy.Subscriber('/%s/taskstatus' % a, TaskStatus, on_status, a, queue_size=200)
-                for a in [base] + robots]
-        subs += [rospy.Subscriber('/%s/conflict' % a, Conflict, on_conflict, queue_size=200)
-                 for a in [base] + robots]
-        subs.append(rospy.Subscriber('/%s/in/taskstatus' % base, TaskStatus, on_base_in, queue_size=500))
-        subs.append(rospy.Subscriber('/%s/mission_status' % base, String, on_verdict))
+        # Subscriptions that are sure to connect (task_allocation.wiring: rospy may miss one when
+        # some 45 processes start at once).
+        wiring = Wiring()
+        for a in [base] + robots:
+            wiring.subscribe('/%s/taskstatus' % a, TaskStatus, on_status, a, queue_size=200)
+            wiring.subscribe('/%s/conflict' % a, Conflict, on_conflict, queue_size=200)
+        wiring.subscribe('/%s/in/taskstatus' % base, TaskStatus, on_base_in, queue_size=500)
+        wiring.subscribe('/%s/mission_status' % base, String, on_verdict)
+        self.assertEqual(wiring.wait(timeout=240.0), [])
         wall_budget = float(rospy.get_param('~wall_budget', 1e9))
         start = time.time()
         while not done.wait(1.0):
@@ -75,8 +79,6 @@ class MissionTest(unittest.TestCase):
         rospy.loginfo('mission test: duplicates %s, conflicts on tasks %s', duplicates, sorted(conflicts))
         if strict:
             self.assertEqual(unexplained, {}, 'tasks completed by two robots without a conflict logged')
-        for s in subs:
-            s.unregister()
 
 
 if __name__ == '__main__':
