@@ -5,5 +5,7 @@ base_trust: 1.0                 # constant trust every agent gives BASE (7.3.2)
 trust_rate: 0.5                 # Hz sim: TrustTable published (thesis: 0.5 Hz, 120 bps)
 damping: 0.85                   # PageRank d
 pagerank_rate: 1.0              # Hz sim: MyPagerank recomputed and published
-table_timeout: 0.0              # s: forget a sender's trust table after this; 0 = never
+table_timeout: 10.0            # s: forget a sender's trust table after this (0 = never); a frozen table of an
+                                # agent out of range would keep injecting its old PageRank and the
+                                # ranks would no longer sum to 1
 max_entries: 64                 # longest IdValArray accepted from another agent

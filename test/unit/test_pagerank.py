@@ -216,3 +216,34 @@ def test_tables_kept_forever_by_default():
 def test_receive_rejects_bad_share(share):
     with pytest.raises(ValueError):
         DistributedPageRank('a').receive('b', {'a': share}, 0.0)
+
+
+def _run_with_silent_agent(table_timeout):
+    """robot2 drops out of contact at t=20; its last table (all trust to BASE) stays behind."""
+    agents = ['BASE', 'robot1', 'robot2']
+    ranks = {a: DistributedPageRank(a, agents=agents, table_timeout=table_timeout) for a in agents}
+    trust = {'BASE': {'robot1': 0.5, 'robot2': 0.5}, 'robot1': {'BASE': 0.5, 'robot2': 0.5},
+             'robot2': {'BASE': 1.0}}
+    for step in range(200):
+        now = float(step)
+        for sender in agents:
+            if sender == 'robot2' and now >= 20:
+                continue                      # nobody hears robot2 any more
+            # Out of contact, the others' trust tables no longer name robot2 (contact timeout).
+            current = trust[sender] if now < 20 else {'BASE': {'robot1': 1.0}, 'robot1': {'BASE': 1.0},
+                                                      'robot2': {}}[sender]
+            table = ranks[sender].outgoing(current)
+            for receiver in agents:
+                if receiver == 'robot2' and now >= 20 and sender != 'robot2':
+                    continue                  # and robot2 hears nobody
+                ranks[receiver].receive(sender, table, now)
+        for a in agents:
+            ranks[a].update(now)
+    return sum(ranks[a].pagerank for a in agents)
+
+
+def test_stale_table_of_a_silent_agent_inflates_ranks_unless_forgotten():
+    # Kept forever, robot2's frozen share keeps feeding BASE while robot2's own rank decays:
+    # the ranks no longer sum to 1 (what a Test 2 run showed before table_timeout).
+    assert _run_with_silent_agent(None) > 1.05
+    assert _run_with_silent_agent(10.0) <= 1.0 + 1e-9
