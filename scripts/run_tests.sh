@@ -26,7 +26,7 @@ fi
 for t in test/rostest/*.test; do
   name=$(basename "$t" .test)
   [ -n "$filter" ] && [[ "$name" != *$filter* ]] && continue
-  suite "rostest $name" rostest --text adaptive_autonomy "$name.test"
+  suite "rostest $name" rostest adaptive_autonomy "$name.test"   # --text would exit 0 on failure
 done
 
 echo
