@@ -15,9 +15,11 @@ THESIS_TRUST_BPS = 120.0   # Trust at 0.5 Hz, per agent (8.5)
 THESIS_CHANNEL = {'test1': (math.inf, math.inf, math.inf), 'test2': (7, 20, 1000),
                   'test3': (7, 20, 2000), 'test4': (0, 100, 1000)}
 TESTS = ('test1', 'test2', 'test3', 'test4')
-CONFIG_KEYS = ('channel', 'agents', 'seed', 'speed', 'mission', 'min_dist', 'max_dist', 'max_bps')
-_CONFIG_LABELS = {'speed': 'speed factor', 'min_dist': 'min dist [m]', 'max_dist': 'max dist [m]',
-                  'max_bps': 'max bps [bit/s]'}
+CONFIG_KEYS = ('channel', 'agents', 'seed', 'speed', 'step', 'channel_tick', 'mission', 'min_dist',
+               'max_dist', 'max_bps', 'max_loss', 'max_queue')
+_CONFIG_LABELS = {'speed': 'speed factor', 'step': 'clock step [s sim]', 'channel_tick': 'channel tick [s sim]',
+                  'min_dist': 'min dist [m]', 'max_dist': 'max dist [m]', 'max_bps': 'max bps [bit/s]',
+                  'max_loss': 'loss at max dist', 'max_queue': 'queue per link [messages, 0 = unbounded]'}
 DASH = '—'
 
 

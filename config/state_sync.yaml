@@ -6,3 +6,5 @@ states_rate: 1.0        # Hz sim: every known state republished on `states`
 relay_threshold: 2.0    # s: relay a state when a neighbour's copy is older than ours by more
 reward_k: 0.75          # K of the trust reward, 0.5 < K < 1 (7.3.1)
 max_entries: 64         # longest IdStampArray accepted from another agent
+stamps_timeout: 5.0     # s: a neighbour whose last timestamp list is older is gone (no relaying to
+                        # it); the thesis is silent, 5 s is its contact timeout for trust (7.3)

@@ -8,7 +8,7 @@
   <arg name="seed" default="0" doc="seed of the channel's loss draws"/>
   <arg name="duration" default="600" doc="sim seconds until the launch ends by itself; 0 = never"/>
   <arg name="bag" default="" doc="path to record every topic to; empty = no recording"/>
-  <arg name="tick_hz" default="20" doc="clock ticks per wall second"/>
+  <arg name="step" default="0.05" doc="sim seconds per clock tick; the clock ticks speed/step times per wall second"/>
   <arg name="mission" default="$(find adaptive_autonomy)/config/missions/default.yaml" doc="mission file (task tree), see src/task_allocation/mission.py"/>
   <arg name="time_limit" default="0" doc="sim seconds after which the mission monitor ends the run, MISSION NOT VERIFIED unless verified; 0 = none"/>
   <arg name="channel_file" default="$(eval channel if channel.endswith('.yaml') else find('adaptive_autonomy') + '/config/channels/' + channel + '.yaml')"/>
@@ -27,7 +27,7 @@
   <node pkg="adaptive_autonomy" type="clock" name="clock" required="true" output="screen">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/clock.yaml"/>
     <param name="speed" value="$(arg speed)"/>
-    <param name="tick_hz" value="$(arg tick_hz)"/>
+    <param name="step" value="$(arg step)"/>
     <param name="duration" value="$(arg duration)"/>
     <rosparam param="wait_for_registered" subst_value="true">$(eval "['/record']" if bag != '' else "[]")</rosparam>
   </node>

@@ -17,8 +17,9 @@ refreshed decision carries the decider's current authority. The stamp condition 
 of an old suggestion from undoing a newer one.
 
 Conflicts (8.4): a suggestion from another decider that overturns a decision with a different
-owner produces a Conflict record: both owners, both deciders, both authorities, both bids, and the
-agent whose table changed (this one). A self-refresh is not a conflict (no authority decided it),
+owner produces a Conflict record: both owners, both deciders, both authorities, both bids, both
+decisions' stamps (so that copies of one overturn logged at several agents can be told apart from
+a later overturn of the same pair), and the agent whose table changed (this one). A self-refresh is not a conflict (no authority decided it),
 and neither is a change of decider that keeps the owner (the agents agree).
 
 Completion is final: after `complete(task, by)` no suggestion changes the task's decision.
@@ -59,6 +60,8 @@ class Conflict:
     loser_decider: str
     loser_authority: float
     loser_bid: float
+    winner_stamp: float
+    loser_stamp: float
 
 
 def _finite(value):
@@ -116,7 +119,7 @@ class DecisionTable:
         if self_refresh or owner == old.owner:
             return True, None
         conflict = Conflict(float(now), self.self_id, task, owner, decider, new.authority, new.bid,
-                            old.owner, old.decider, old.authority, old.bid)
+                            old.owner, old.decider, old.authority, old.bid, new.stamp, old.stamp)
         self.conflicts.append(conflict)
         return True, conflict
 

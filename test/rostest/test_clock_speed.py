@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest: /clock advances speed/tick_hz sim seconds per tick, at speed x wall time."""
+"""rostest: /clock advances `step` sim seconds per tick, at speed x wall time."""
 import threading
 import time
 import unittest
@@ -8,7 +8,7 @@ import rospy
 import rostest
 from rosgraph_msgs.msg import Clock
 
-SPEED, TICK_HZ = 4.0, 20.0
+SPEED, STEP = 4.0, 0.2   # 20 wall ticks per second
 
 
 class ClockSpeedTest(unittest.TestCase):
@@ -24,7 +24,7 @@ class ClockSpeedTest(unittest.TestCase):
         self.assertTrue(done.wait(30.0), 'clock too slow or not running')
         sims = [s for _, s in ticks]
         steps = {round(b - a, 6) for a, b in zip(sims, sims[1:])}
-        self.assertEqual(steps, {SPEED / TICK_HZ})
+        self.assertEqual(steps, {STEP})
         (w0, s0), (w1, s1) = ticks[0], ticks[-1]
         # 5 s of wall time; the schedule is absolute, so jitter does not accumulate.
         self.assertAlmostEqual((s1 - s0) / (w1 - w0), SPEED, delta=0.15 * SPEED)

@@ -302,7 +302,8 @@ def test_report_and_metrics_json(analysed):
     assert m == r['metrics']
     assert m['config'] == {'present': True, 'channel': 'test2', 'agents': ['BASE', 'robot1', 'robot2', 'robot3'],
                            'seed': 7, 'speed': 2.0, 'mission': 'missions/grid.yaml', 'min_dist': 7,
-                           'max_dist': 20, 'max_bps': 1000}
+                           'max_dist': 20, 'max_bps': 1000, 'step': None, 'channel_tick': None,
+                               'max_loss': None, 'max_queue': None}
     assert m['verdict'] == {'text': 'MISSION VERIFIED: 4/4 tasks', 'verified': True, 'time': 4.75}
     report = (out / 'report.md').read_text()
     for needle in ['| channel | test2 |', '| seed | 7 |', '| speed factor | 2 |', 'missions/grid.yaml',

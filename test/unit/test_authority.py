@@ -26,7 +26,8 @@ def test_only_strictly_higher_authority_overrides():
                                 winner_owner='robot3', winner_decider='BASE',
                                 winner_authority=0.31, winner_bid=2.0,
                                 loser_owner='robot2', loser_decider='robot2',
-                                loser_authority=0.30, loser_bid=1.5)
+                                loser_authority=0.30, loser_bid=1.5,
+                                winner_stamp=13.0, loser_stamp=10.0)
     assert table.conflicts == [conflict]
     assert table.decision(5).authority == 0.31
 

@@ -5,7 +5,7 @@ import pytest
 
 from swarm_main.kinematics import Vehicle, quaternion_from_yaw_pitch
 from swarm_main.params import ParamError
-from swarm_main.simclock import ClockSchedule
+from swarm_main.simclock import ClockSchedule, coarse_step_warning
 
 
 def test_reaches_goal_in_distance_over_speed():
@@ -58,9 +58,20 @@ def test_quaternion_faces_heading():
 
 
 def test_clock_schedule_steps_evenly():
-    c = ClockSchedule(speed=10.0, tick_hz=20.0)
-    assert c.sim_step == pytest.approx(0.5)
-    assert [c.tick() for _ in range(3)] == pytest.approx([0.5, 1.0, 1.5])
-    assert c.next_wall_due(100.0) == pytest.approx(100.0 + 4 / 20.0)
+    c = ClockSchedule(speed=10.0, step=0.05)
+    assert c.sim_step == pytest.approx(0.05)
+    assert c.tick_hz == pytest.approx(200.0)
+    assert [c.tick() for _ in range(3)] == pytest.approx([0.05, 0.10, 0.15])
+    # the 4th tick is due 4 steps of sim time = 0.2 s sim = 0.02 s wall at speed 10
+    assert c.next_wall_due(100.0) == pytest.approx(100.0 + 0.02)
     with pytest.raises(ParamError, match='speed'):
-        ClockSchedule(0, 20)
+        ClockSchedule(0, 0.05)
+    with pytest.raises(ParamError, match='step'):
+        ClockSchedule(5, 0)
+
+
+def test_coarse_step_warning_only_above_the_channel_tick():
+    assert coarse_step_warning(0.05, 0.05) is None
+    assert coarse_step_warning(0.04, 0.05) is None
+    assert coarse_step_warning(0.25, 0.05) is not None and '0.250' in coarse_step_warning(0.25, 0.05)
+    assert coarse_step_warning(0.25, None) is None
