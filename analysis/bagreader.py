@@ -74,6 +74,9 @@ class RunData:
     channel_messages: int = 0
     channel_last_time: float = None  # time of the last /channel/stats (the counters' end)
     mission_status: list = field(default_factory=list)
+    # Relayed states: {'t', 'agent', 'dir' ('out' sent by agent, 'in' received by it), 'sender',
+    # 'id', 'stamp'}, for delivery by distance band (metrics.state_delivery_by_band).
+    state_relays: list = field(default_factory=list)
     scenario: dict = None
     scenario_text: str = None
 
@@ -185,8 +188,18 @@ def _wanted(topic):
     """Only the topics the analysis uses are deserialised (not the relayed in/ and out/ ones)."""
     if topic in ('/scenario', '/channel/stats'):
         return True
+    if _relayed_state(topic):
+        return True
     parts = _split(topic)
     return parts is not None and parts[1] in _AGENT_TOPICS
+
+
+def _relayed_state(topic):
+    """(agent, 'out' or 'in') for /<agent>/out/state and /<agent>/in/state, else None."""
+    parts = topic.strip('/').split('/')
+    if len(parts) == 3 and parts[1] in ('out', 'in') and parts[2] == 'state':
+        return parts[0], parts[1]
+    return None
 
 
 def _split(topic):
@@ -229,6 +242,11 @@ def read_run(path):
                     rec.update({f: float(getattr(ln, f)) for f in _LINK_FLOATS})
                     links[(ln.src, ln.dst, ln.topic)] = rec  # cumulative: the last one counts
                 continue
+            relayed = _relayed_state(topic)
+            if relayed is not None:
+                run.state_relays.append({'t': t, 'agent': relayed[0], 'dir': relayed[1],
+                                         'sender': msg.sender, 'id': msg.id, 'stamp': msg.stamp.to_sec()})
+                continue
             parts = _split(topic)
             if parts is None:
                 continue
@@ -252,10 +270,13 @@ def read_run(path):
                     rec[side + '_decider'] = getattr(msg, side + '_decider')
                     rec[side + '_authority'] = float(getattr(msg, side + '_authority'))
                     rec[side + '_bid'] = float(getattr(msg, side + '_bid'))
+                    stamp = getattr(msg, side + '_stamp', None)   # absent in bags before 2026-12
+                    rec[side + '_stamp'] = stamp.to_sec() if stamp is not None else None
                 run.conflicts.append(rec)
             elif name == 'taskstatus':
                 run.taskstatus.append({'t': t, 'agent': agent, 'sender': msg.sender,
                                        'task': int(msg.id), 'status': msg.status,
+                                       'stamp': msg.stamp.to_sec(),
                                        'owner': msg.owner, 'authority': float(msg.authority),
                                        'bid': float(msg.bid)})
             elif name == 'mission_status':

@@ -6,13 +6,22 @@ against hand-computed values. Times are seconds relative to the bag start.
 
 Rules that decide a number (also stated in the report):
 
-* Conflicts (thesis 8.4): one conflict per distinct ``(task, winner_owner, loser_owner)``, however
-  many agents logged it and however often. Records whose winner and loser owner are the same
-  robot changed no assignment and are not counted (they are reported as ``same_owner_records``).
-* Wrong winner: a conflict whose winner's best bid on the task is strictly below the loser's.
-  A side's best bid is the highest raw bid (``/<agent>/bid``) its owner placed on that task in the
-  whole run; when that owner placed no recorded bid on the task, the highest bid the conflict
-  records carry for that side is used instead.
+* Conflicts (thesis 8.4: "conflicting decisions that took place and got overturned due to
+  difference in Pagerank"): one conflict per overturn *event*, identified by the task, the
+  replaced decision and the replacing decision, each decision by (decider, owner, stamp). Copies
+  of one overturn logged at several agents count once; the same pair overturned again in a later
+  round (new stamps) counts again. Records whose winner and loser owner are the same robot
+  changed no assignment and are not counted (``same_owner_records``).
+* Wrong winners ("the number of these tasks that ended with the resulting winner having an
+  inferior bid than the loser"): counted per *task*, by how it ended. The final owner is the
+  robot whose completion BASE accepted first. A task with at least one conflict is a wrong
+  winner when, for some robot the final owner competed with in the task's conflicts (as winner
+  or as loser of an overturn: a robot that completes a task it lost has beaten the robot that
+  won it), the final owner's bid is below that robot's, comparing the bids the two decisions
+  were made on (the Conflict record's ``winner_bid``/``loser_bid``) in the latest event between
+  the two. A task that flip-flops r2 -> r1 -> r2 and ends with the better bidder has none. A
+  conflicted task BASE never saw completed has no final owner: it is not a wrong winner and is
+  counted apart (``unfinished_conflicted_tasks``).
 * Packet size per message type (8.5): ``sum(delivered_bytes) / sum(delivered_msgs)`` over all
   links, or the offered counters when nothing of that type was delivered.
 * Channel use in bps: ``8 * bytes / duration``. The channel has one FIFO link per directed pair,
@@ -131,52 +140,84 @@ def trust_series(tables, agent=None):
 
 # ---------------------------------------------------------------------------- conflicts (8.4)
 
-def best_bids(bids):
-    """{(bidder, task): highest bid} from raw bid records {'sender', 'task', 'bid'}."""
-    best = {}
-    for b in bids:
-        key = (b['sender'], int(b['task']))
-        if key not in best or b['bid'] > best[key]:
-            best[key] = b['bid']
-    return best
+def final_owners(statuses, base='BASE'):
+    """{task: robot whose completion BASE accepted first}.
 
-
-def conflict_table(conflicts, bids):
-    """Count conflicts and wrong winners (see the module docstring for the rules).
-
-    ``conflicts``: records with keys task, winner_owner, loser_owner, winner_bid, loser_bid,
-    agent (where it was logged) and t. ``bids``: raw bid records with sender, task, bid.
-    Returns {'count', 'wrong_winners', 'records', 'same_owner_records', 'rows': [...]} where each
-    row is one conflict: task, winner, loser, winner_bid, loser_bid, winner_bid_source and
-    loser_bid_source ('bid' or 'conflict'), wrong (bool), logged_at (agents), first_time.
+    ``statuses``: TaskStatus records {'t', 'agent', 'task', 'status', 'owner', 'sender'} from the
+    agents' own ``taskstatus`` topics (what each authority check accepted). BASE's first
+    "completed" record per task (in record time) names the robot; a task BASE never heard
+    completed has no final owner.
     """
-    best = best_bids(bids)
-    groups = {}
+    out = {}
+    for s in sorted(statuses, key=lambda s: s['t']):
+        if s['agent'] == base and s['status'] == 'completed':
+            out.setdefault(int(s['task']), s['owner'] or s['sender'])
+    return out
+
+
+def _decision_key(c, side):
+    return (c[side + '_decider'], c[side + '_owner'], c.get(side + '_stamp'))
+
+
+def conflict_table(conflicts, statuses, base='BASE'):
+    """Conflicts and wrong winners as thesis 8.4 counts them (rules in the module docstring).
+
+    ``conflicts``: records with keys t, agent (where it was logged), task, and for each side
+    (winner = the replacing decision, loser = the replaced one) ``_owner``, ``_decider``,
+    ``_bid`` and ``_stamp`` (None in bags recorded before stamps existed). ``statuses``: as for
+    ``final_owners``. Returns {'count', 'wrong_winners', 'records', 'same_owner_records',
+    'conflicted_tasks', 'unfinished_conflicted_tasks', 'rows': one per overturn event [task,
+    winner, winner_decider, winner_bid, winner_stamp, loser, loser_decider, loser_bid,
+    loser_stamp, logged_at, first_time], 'tasks': one per task with a conflict [task,
+    final_owner (None if BASE never accepted a completion), events, wrong (None when
+    unfinished), beaten: [{robot, final_bid, robot_bid}] the pairs compared]}.
+    """
+    events = {}
     same_owner = 0
     for c in sorted(conflicts, key=lambda c: c['t']):
         if c['winner_owner'] == c['loser_owner']:
             same_owner += 1
             continue
-        key = (int(c['task']), c['winner_owner'], c['loser_owner'])
-        g = groups.setdefault(key, {'first_time': c['t'], 'logged_at': set(),
-                                    'winner_rec': c['winner_bid'], 'loser_rec': c['loser_bid']})
-        g['logged_at'].add(c['agent'])
-        g['winner_rec'] = max(g['winner_rec'], c['winner_bid'])
-        g['loser_rec'] = max(g['loser_rec'], c['loser_bid'])
-    rows = []
-    for (task, winner, loser), g in sorted(groups.items(), key=lambda kv: (kv[1]['first_time'], kv[0])):
-        row = {'task': task, 'winner': winner, 'loser': loser}
-        for side, owner in (('winner', winner), ('loser', loser)):
-            if (owner, task) in best:
-                row[side + '_bid'], row[side + '_bid_source'] = best[(owner, task)], 'bid'
-            else:
-                row[side + '_bid'], row[side + '_bid_source'] = g[side + '_rec'], 'conflict'
-        row['wrong'] = row['winner_bid'] < row['loser_bid']
-        row['logged_at'] = sort_agents(g['logged_at'])
-        row['first_time'] = g['first_time']
-        rows.append(row)
-    return {'count': len(rows), 'wrong_winners': sum(r['wrong'] for r in rows),
-            'records': len(conflicts), 'same_owner_records': same_owner, 'rows': rows}
+        key = (int(c['task']), _decision_key(c, 'winner'), _decision_key(c, 'loser'))
+        e = events.get(key)
+        if e is None:
+            e = events[key] = {
+                'task': int(c['task']), 'first_time': c['t'], 'logged_at': set(),
+                'winner': c['winner_owner'], 'winner_decider': c['winner_decider'],
+                'winner_bid': c['winner_bid'], 'winner_stamp': c.get('winner_stamp'),
+                'loser': c['loser_owner'], 'loser_decider': c['loser_decider'],
+                'loser_bid': c['loser_bid'], 'loser_stamp': c.get('loser_stamp')}
+        e['logged_at'].add(c['agent'])
+    rows = sorted(events.values(), key=lambda e: (e['first_time'], e['task'], e['winner'], e['loser']))
+    for r in rows:
+        r['logged_at'] = sort_agents(r['logged_at'])
+    finals = final_owners(statuses, base)
+    tasks = []
+    for task in sorted({r['task'] for r in rows}):
+        task_rows = [r for r in rows if r['task'] == task]
+        final = finals.get(task)
+        entry = {'task': task, 'final_owner': final, 'events': len(task_rows), 'wrong': None, 'beaten': []}
+        if final is not None:
+            # The latest event between the final owner and each robot it competed with decides:
+            # the bids the last decisions on that pair were made on.
+            latest = {}
+            for r in task_rows:
+                for me, other in (('winner', 'loser'), ('loser', 'winner')):
+                    if r[me] == final:
+                        stamp = r[me + '_stamp'] if r[me + '_stamp'] is not None else r['first_time']
+                        other_stamp = r[other + '_stamp'] if r[other + '_stamp'] is not None else r['first_time']
+                        order = (max(stamp, other_stamp), r['first_time'])
+                        if r[other] not in latest or order >= latest[r[other]][0]:
+                            latest[r[other]] = (order, r[me + '_bid'], r[other + '_bid'])
+            entry['beaten'] = [{'robot': o, 'final_bid': fb, 'robot_bid': ob}
+                               for o, (_, fb, ob) in sorted(latest.items(), key=lambda kv: agent_key(kv[0]))]
+            entry['wrong'] = any(b['final_bid'] < b['robot_bid'] for b in entry['beaten'])
+        tasks.append(entry)
+    return {'count': len(rows), 'wrong_winners': sum(1 for t in tasks if t['wrong']),
+            'records': len(conflicts), 'same_owner_records': same_owner,
+            'conflicted_tasks': len(tasks),
+            'unfinished_conflicted_tasks': sum(1 for t in tasks if t['final_owner'] is None),
+            'rows': rows, 'tasks': tasks}
 
 
 # ---------------------------------------------------------------------------- channel (8.5)
@@ -254,6 +295,70 @@ def link_table(links):
     return rows
 
 
+def _position_at(track, times, t):
+    i = bisect.bisect_right(times, t + 1e-9) - 1
+    return track[i][1:4] if i >= 0 else None
+
+
+def state_delivery_by_band(state_relays, odom, agents, min_dist, max_dist, fixed=None):
+    """Delivery of relayed states by the distance between sender and receiver when sent.
+
+    ``state_relays``: records {'t', 'agent', 'dir' ('out'/'in'), 'sender', 'id', 'stamp'} of
+    /<agent>/out/state and /<agent>/in/state. Every state an agent sent is one offer to every
+    other agent of ``agents``; it counts as delivered when the receiver's in/state carries the
+    same (sender, id, stamp) at or after the send (each receipt matches the earliest open offer).
+    Distances from the latest odometry at or before the send (``fixed``: {agent: (x, y, z)} for
+    agents without odometry, e.g. BASE); offers with a position unknown are left out. Bands:
+    ``inside`` (d < min_dist, unlimited in the thesis's model), ``band`` (min_dist <= d <
+    max_dist), ``beyond``. Returns {band: {'offered', 'delivered', 'lost', 'lost_share',
+    'latency_median', 'latency_p95', 'latency_max'}} (latency s; None without deliveries).
+    """
+    fixed = dict(fixed or {})
+    tracks = {a: sorted(p, key=lambda q: q[0]) for a, p in odom.items() if p}
+    times = {a: [q[0] for q in tr] for a, tr in tracks.items()}
+
+    def where(agent, t):
+        if agent in tracks:
+            return _position_at(tracks[agent], times[agent], t)
+        return fixed.get(agent)
+
+    received = {}
+    for r in sorted((r for r in state_relays if r['dir'] == 'in'), key=lambda r: r['t']):
+        received.setdefault((r['agent'], r['sender'], r['id'], r['stamp']), []).append(r['t'])
+    used = {}
+    out = {b: {'offered': 0, 'delivered': 0, '_lat': []} for b in ('inside', 'band', 'beyond')}
+    for r in sorted((r for r in state_relays if r['dir'] == 'out'), key=lambda r: r['t']):
+        src = r['agent']
+        p_src = where(src, r['t'])
+        for dst in agents:
+            if dst == src:
+                continue
+            p_dst = where(dst, r['t'])
+            if p_src is None or p_dst is None:
+                continue
+            d = math.dist(p_src, p_dst)
+            band = 'inside' if d < min_dist else ('band' if d < max_dist else 'beyond')
+            row = out[band]
+            row['offered'] += 1
+            key = (dst, r['sender'], r['id'], r['stamp'])
+            arrivals = received.get(key, [])
+            i = used.get(key, 0)
+            while i < len(arrivals) and arrivals[i] < r['t'] - 1e-9:
+                i += 1
+            if i < len(arrivals):
+                row['delivered'] += 1
+                row['_lat'].append(arrivals[i] - r['t'])
+                used[key] = i + 1
+    for row in out.values():
+        lat = sorted(row.pop('_lat'))
+        row['lost'] = row['offered'] - row['delivered']
+        row['lost_share'] = row['lost'] / row['offered'] if row['offered'] else None
+        row['latency_median'] = lat[len(lat) // 2] if lat else None
+        row['latency_p95'] = lat[min(len(lat) - 1, int(math.ceil(0.95 * len(lat))) - 1)] if lat else None
+        row['latency_max'] = lat[-1] if lat else None
+    return out
+
+
 # ---------------------------------------------------------------------------- mission
 
 def mission_table(statuses, robots, odom):
@@ -278,7 +383,9 @@ def mission_table(statuses, robots, odom):
     return {
         'mission_time': max(first_done.values()) if first_done else None,
         'tasks_completed': len(first_done),
-        'decisions': sum(1 for s in statuses if s['status'] == 'assigned'),
+        # distinct decisions: a decision is (decider, task, stamp), however many agents accepted it
+        'decisions': len({(s['sender'], int(s['task']), s.get('stamp')) for s in statuses
+                          if s['status'] == 'assigned'}),
         'tasks_per_robot': {r: len(per_robot[r]) for r in order},
         'task_ids_per_robot': {r: sorted(per_robot[r]) for r in order},
         'distance_travelled': {r: travelled.get(r, 0.0) for r in sort_agents(set(order) | set(travelled))},

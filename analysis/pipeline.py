@@ -10,9 +10,9 @@ metrics.json (schema 1) holds every table number:
   max_bps from /scenario (null when absent; infinite values as the string "inf")
 * ``verdict``: ``text``, ``verified`` (true/false/null), ``time`` (s)
 * ``agents``, ``robots``; ``pagerank_final`` {agent: last PageRank}
-* ``conflicts``: ``count``, ``wrong_winners``, ``records``, ``same_owner_records``, ``rows`` [task,
-  winner, loser, winner_bid, loser_bid, winner_bid_source, loser_bid_source, wrong, logged_at,
-  first_time]
+* ``conflicts``: metrics.conflict_table: ``count``, ``wrong_winners``, ``records``,
+  ``same_owner_records``, ``conflicted_tasks``, ``unfinished_conflicted_tasks``, ``rows`` (one
+  per overturn event), ``tasks`` (one per task with a conflict)
 * ``packets``: ``duration`` (s the counters cover), ``stats_messages``, ``types`` {State, Statestamp,
   Trust, Bidd, Taskstatus, Task, other: {topic, offered/delivered/dropped _msgs/_bytes,
   mean_bytes, basis, links, senders, bps_offered, bps_delivered, bps_per_link, bps_per_sender}}
@@ -21,6 +21,8 @@ metrics.json (schema 1) holds every table number:
   ``task_ids_per_robot``, ``distance_travelled`` {robot: m}
 * ``links``: per (src, dst) [src, dst, counters, drop_rate, mean_latency, max_latency,
   queue_length]; ``channel_links``: the last LinkStats per (src, dst, topic) as recorded
+* ``state_delivery``: {inside, band, beyond: {offered, delivered, lost, lost_share,
+  latency_median, latency_p95, latency_max}} (metrics.state_delivery_by_band)
 * ``nearest_neighbour_dt`` (s); ``figures``: {pagerank, task_utility, nearest_neighbour: file or
   null, trust: {agent: file}}
 """
@@ -73,15 +75,32 @@ def compute(run, dt=1.0):
         'verdict': metrics.verdict(run.mission_status),
         'agents': run.agents, 'robots': run.robots,
         'pagerank_final': {a: s[-1][1] for a, s in series['pagerank'].items() if s},
-        'conflicts': metrics.conflict_table(run.conflicts, run.bids),
+        'conflicts': metrics.conflict_table(run.conflicts, run.taskstatus),
         'packets': {'duration': duration, 'stats_messages': run.channel_messages, 'types': packets},
         'trust_bps_per_agent': packets.get('Trust', {}).get('bps_per_link'),
         'mission': metrics.mission_table(run.taskstatus, run.robots, robot_odom),
         'links': metrics.link_table(run.channel_links),
+        'state_delivery': _state_delivery(run, scenario),
         'channel_links': run.channel_links,
         'nearest_neighbour_dt': dt,
     }
     return m, series
+
+
+def _num(value, default):
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return default
+
+
+def _state_delivery(run, scenario):
+    """metrics.state_delivery_by_band with the run's channel limits (infinite when unknown)."""
+    base = scenario.get('base_position') or [0.0, 0.0, 0.0]
+    fixed = {'BASE': tuple(float(v) for v in base)}
+    return metrics.state_delivery_by_band(run.state_relays, run.odom, run.agents,
+                                          _num(scenario.get('min_dist'), math.inf),
+                                          _num(scenario.get('max_dist'), math.inf), fixed=fixed)
 
 
 def draw(series, outdir, config=None):

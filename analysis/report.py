@@ -15,6 +15,15 @@ THESIS_TRUST_BPS = 120.0   # Trust at 0.5 Hz, per agent (8.5)
 THESIS_CHANNEL = {'test1': (math.inf, math.inf, math.inf), 'test2': (7, 20, 1000),
                   'test3': (7, 20, 2000), 'test4': (0, 100, 1000)}
 TESTS = ('test1', 'test2', 'test3', 'test4')
+# Why our sizes are not the thesis's (8.5): the wire formats differ.
+PACKET_FORMAT_NOTE = (
+    'Sizes are our ROS serialisation (what globalsync charges as airtime), not the thesis\'s '
+    'format, which it does not describe: our messages name agents by string (e.g. "robot1", '
+    '4 B length + 6 B) where the thesis\'s 30 B Trust cannot have held three named entries; '
+    'Trust names the sender and each trusted agent (~14 B per entry), so it grows with the '
+    'agents in contact; TaskStatus carries two float32 fields more than the thesis\'s '
+    '(authority, bid: the decider\'s PageRank and the winning bid, so a relayed decision can be '
+    'arbitrated and a conflict logged with both bids); State adds the task being worked on.')
 CONFIG_KEYS = ('channel', 'agents', 'seed', 'speed', 'step', 'channel_tick', 'mission', 'min_dist',
                'max_dist', 'max_bps', 'max_loss', 'max_queue')
 _CONFIG_LABELS = {'speed': 'speed factor', 'step': 'clock step [s sim]', 'channel_tick': 'channel tick [s sim]',
@@ -108,20 +117,43 @@ def render_report(m):
 
     c = m['conflicts']
     md.append('## Conflicts and wrong winners (thesis 8.4)\n')
-    md.append(md_table(['conflicts', 'wrong winners', 'conflict records', 'same-owner records'],
-                       [[c['count'], c['wrong_winners'], c['records'], c['same_owner_records']]]) + '\n')
-    md.append('A conflict is an overturned decision, counted once per (task, winner, loser) however '
-              'many agents logged it; records whose winner and loser are the same robot are not '
-              'counted. A wrong winner is a conflict whose winner\'s best bid on the task is below '
-              'the loser\'s. Best bid = highest raw bid (/<agent>/bid) that robot placed on the '
-              'task; source "conflict" means no raw bid was recorded and the bid in the conflict '
-              'record was used.\n')
+    md.append(md_table(['conflicts', 'wrong winners', 'tasks with a conflict', 'of them never completed at BASE',
+                        'conflict records', 'same-owner records'],
+                       [[c['count'], c['wrong_winners'], c.get('conflicted_tasks'),
+                         c.get('unfinished_conflicted_tasks'), c['records'], c['same_owner_records']]]) + '\n')
+    md.append('As thesis 8.4 counts them. A conflict is one overturn event: a decision replaced by a '
+              'decision with a different owner on higher PageRank, identified by both decisions '
+              '(decider, owner, stamp); copies logged at several agents count once, the same pair '
+              'overturned again in a later round counts again. A wrong winner is a task that ended '
+              '(first completion accepted at BASE) with a robot whose bid was below that of a robot '
+              'it competed with in the task\'s conflicts, comparing the bids the two decisions were '
+              'made on, in their latest event. A conflicted task BASE never saw completed is not '
+              'counted as a wrong winner.\n')
     if c['rows']:
-        md.append(md_table(['task', 'winner', 'winner bid', 'source', 'loser', 'loser bid', 'source',
-                            'wrong winner', 'logged at', 'first at [s]'],
-                           [[r['task'], r['winner'], fmt(r['winner_bid'], 4), r['winner_bid_source'],
-                             r['loser'], fmt(r['loser_bid'], 4), r['loser_bid_source'], r['wrong'],
+        md.append(md_table(['task', 'winner', 'by', 'winner bid', 'loser', 'by', 'loser bid',
+                            'logged at', 'first at [s]'],
+                           [[r['task'], r['winner'], r['winner_decider'], fmt(r['winner_bid'], 4),
+                             r['loser'], r['loser_decider'], fmt(r['loser_bid'], 4),
                              fmt(r['logged_at']), fmt(r['first_time'])] for r in c['rows']]) + '\n')
+    if c.get('tasks'):
+        md.append(md_table(['task', 'ended with', 'conflicts', 'bids compared (ended with vs other)', 'wrong winner'],
+                           [[t['task'], t['final_owner'] or 'not completed at BASE', t['events'],
+                             '; '.join('%s vs %s %s' % (fmt(b['final_bid'], 4), b['robot'], fmt(b['robot_bid'], 4))
+                                       for b in t['beaten']) or DASH,
+                             fmt(t['wrong'])] for t in c['tasks']]) + '\n')
+
+    sd = m.get('state_delivery')
+    if sd and any(sd[b]['offered'] for b in sd):
+        md.append('## State delivery by distance band\n')
+        md.append('Every state an agent sent on out/state is one offer to every other agent; it is '
+                  'delivered when the receiver\'s in/state carries it. Band by the distance when sent: '
+                  'inside min_dist the thesis\'s channel is unlimited (no airtime, no loss), so nothing '
+                  'there should be lost or late beyond a clock step.\n')
+        md.append(md_table(['band', 'offered', 'delivered', 'lost', 'lost share', 'latency median [s]',
+                            'p95 [s]', 'max [s]'],
+                           [[b, sd[b]['offered'], sd[b]['delivered'], sd[b]['lost'], fmt(sd[b]['lost_share']),
+                             fmt(sd[b]['latency_median']), fmt(sd[b]['latency_p95']), fmt(sd[b]['latency_max'])]
+                            for b in ('inside', 'band', 'beyond') if sd[b]['offered']]) + '\n')
 
     p = m['packets']
     md.append('## Packet size and channel use per message type (thesis 8.5)\n')
@@ -129,8 +161,8 @@ def render_report(m):
         md.append('From the last /channel/stats (%d messages; counters cover %s s). Size = delivered '
                   'bytes / delivered messages (offered when nothing was delivered). bps = 8 x bytes / '
                   'duration; "per link" is the mean over the directed links that carried the type, '
-                  'i.e. what one agent\'s stream costs one link.\n'
-                  % (p['stats_messages'], fmt(p['duration'])))
+                  'i.e. what one agent\'s stream costs one link. %s\n'
+                  % (p['stats_messages'], fmt(p['duration']), PACKET_FORMAT_NOTE))
         md.append(md_table(['message', 'topic', 'size [B]', 'basis', 'offered', 'delivered', 'dropped',
                             'bps offered (all links)', 'bps delivered (all links)', 'bps per link',
                             'bps per sender'],
@@ -238,6 +270,7 @@ def render_summary(results):
                          fmt(THESIS_WRONG_WINNERS.get(t))] for t in tests]) + '\n')
 
     md.append('## Packet size per message type [bytes] (8.5)\n')
+    md.append(PACKET_FORMAT_NOTE + '\n')
     names = [n for n in THESIS_PACKET_BYTES]
     for t in tests:
         for n in (_get(results[t], 'packets', 'types') or {}):
@@ -253,6 +286,20 @@ def render_summary(results):
     md.append(md_table(['test', 'trust bps per agent', 'thesis'],
                        [[t, fmt(_get(results[t], 'trust_bps_per_agent'), 1), fmt(THESIS_TRUST_BPS, 1)]
                         for t in tests]) + '\n')
+
+    md.append('## State delivery by distance band\n')
+    md.append('Share of the states sent that never arrived, and the median / maximum latency of '
+              'those that did, by the sender-receiver distance when sent (inside min_dist the '
+              'thesis\'s channel is unlimited).\n')
+    rows = []
+    for t in tests:
+        for band in ('inside', 'band'):
+            row = _get(results[t], 'state_delivery', band)
+            if row and row.get('offered'):
+                rows.append([t, band, row['offered'], fmt(row['lost_share']), fmt(row['latency_median']),
+                             fmt(row['latency_max'])])
+    md.append(md_table(['test', 'band', 'offered', 'lost share', 'latency median [s]', 'max [s]'], rows)
+              + '\n' if rows else '_No relayed states recorded._\n')
 
     md.append('## Mission\n')
     rows = []

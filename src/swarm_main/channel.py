@@ -7,12 +7,21 @@ intentional bottleneck as in the thesis:
   when the message starts transmitting. Messages queue behind each other: the next one starts
   when the link is free.
 * It then arrives after the propagation delay ``distance / sound_speed`` (1500 m/s in water).
-* The bit rate is ``max_bps`` up to ``min_dist``, falls linearly to 0 at ``max_dist``, and is 0
-  beyond it. ``max_bps`` may be ``inf`` (Test 1): then the link takes no time.
-* The loss probability is 0 up to ``min_dist`` and rises linearly to ``max_loss`` at
-  ``max_dist``. Beyond ``max_dist`` nothing gets through: a message that starts there is dropped.
+* Below ``min_dist`` the bandwidth is unlimited (thesis 8: "If two AUVs are closer than stated
+  minimum distance then they have unlimited bandwidth towards each other"): a message takes no
+  airtime, is never lost, and a queue drains at once; only the propagation delay remains. A
+  transmission begun further away at a lower rate ends as soon as the pair is found inside
+  (at the next send or advance), so nothing offered inside waits behind it.
+* From ``min_dist`` to ``max_dist`` the bit rate falls linearly, ``max_bps * (max_dist - d) /
+  (max_dist - min_dist)``: ``max_bps`` at ``min_dist``, 0 at ``max_dist``. The loss probability
+  rises linearly from 0 at ``min_dist`` to ``max_loss`` at ``max_dist``.
+* At or beyond ``max_dist`` nothing gets through: a message that starts there is dropped. Test 1
+  (all limits infinite) is unlimited everywhere; Test 4 (``min_dist`` 0) has no unlimited zone.
 * A link holds at most ``max_queue`` waiting messages (0 = unbounded); a message offered to a
   full queue is dropped (drop-tail), so a saturated link keeps a bounded delay.
+* Every drop is counted by cause: ``dropped_loss`` (the random loss draw), ``dropped_range``
+  (at or beyond ``max_dist``, or no position known), ``dropped_queue`` (offered to a full
+  queue); ``dropped_msgs`` is their sum.
 * Loss draws come from one seeded generator per link, so the n-th message on a link meets the
   same draw in every run with the same seed, whatever the interleaving with other links.
 
@@ -42,26 +51,30 @@ class LinkModel(object):
             raise ParamError("parameter min_dist: invalid value %r (must be <= max_dist %r)"
                              % (min_dist, max_dist))
 
-    def _fraction_beyond_min(self, distance):
-        """0 at or below min_dist, 1 at max_dist, linear between."""
-        if distance <= self.min_dist:
-            return 0.0
-        if distance >= self.max_dist:
-            return 1.0
-        return (distance - self.min_dist) / (self.max_dist - self.min_dist)
+    def unlimited(self, distance):
+        """Closer than min_dist: unlimited bandwidth, no loss (thesis 8)."""
+        return distance < self.min_dist
 
     def in_range(self, distance):
-        return distance <= self.min_dist or distance < self.max_dist
+        return distance < self.min_dist or distance < self.max_dist
+
+    def _band_fraction(self, distance):
+        """0 at min_dist, 1 at max_dist, linear between (only called inside the band)."""
+        return (distance - self.min_dist) / (self.max_dist - self.min_dist)
 
     def bps(self, distance):
+        if self.unlimited(distance):
+            return math.inf
         if not self.in_range(distance):
             return 0.0
-        return self.max_bps * (1.0 - self._fraction_beyond_min(distance))
+        return self.max_bps * (1.0 - self._band_fraction(distance))
 
     def loss(self, distance):
+        if self.unlimited(distance):
+            return 0.0
         if not self.in_range(distance):
             return 1.0
-        return self.max_loss * self._fraction_beyond_min(distance)
+        return self.max_loss * self._band_fraction(distance)
 
 
 class Delivery(object):
@@ -80,7 +93,8 @@ class Delivery(object):
 class TopicStats(object):
     """Counters for one (link, topic); latency is arrival - send time of delivered messages."""
     __slots__ = ('offered_msgs', 'offered_bytes', 'delivered_msgs', 'delivered_bytes',
-                 'dropped_msgs', 'dropped_bytes', 'queued', 'latency_sum', 'latency_max')
+                 'dropped_msgs', 'dropped_bytes', 'dropped_loss', 'dropped_range', 'dropped_queue',
+                 'queued', 'latency_sum', 'latency_max')
 
     def __init__(self):
         for name in self.__slots__:
@@ -88,18 +102,26 @@ class TopicStats(object):
         self.latency_sum = 0.0
         self.latency_max = 0.0
 
+    def drop(self, nbytes, cause):
+        """Count one dropped message; cause is 'loss', 'range' or 'queue'."""
+        self.dropped_msgs += 1
+        self.dropped_bytes += nbytes
+        name = 'dropped_' + cause
+        setattr(self, name, getattr(self, name) + 1)
+
     @property
     def mean_latency(self):
         return self.latency_sum / self.delivered_msgs if self.delivered_msgs else 0.0
 
 
 class _Link(object):
-    __slots__ = ('queue', 'busy_until', 'rng')
+    __slots__ = ('queue', 'busy_until', 'rng', 'current')
 
     def __init__(self, rng):
         self.queue = deque()   # (sent, topic, payload, nbytes)
         self.busy_until = -math.inf
         self.rng = rng
+        self.current = None    # (heap seq, Delivery) of the message on the air, if it will arrive
 
 
 class Channel(object):
@@ -125,6 +147,7 @@ class Channel(object):
                     self.links[(src, dst)] = _Link(random.Random(link_seed))
         self.stats = {}          # (src, dst, topic) -> TopicStats
         self._in_flight = []     # heap of (arrival, seq, Delivery)
+        self._cancelled = set()  # heap seqs superseded by an earlier arrival (see _cut_short)
         self._seq = 0
 
     def _stats(self, src, dst, topic):
@@ -141,53 +164,85 @@ class Channel(object):
         targets = [dst] if dst is not None else [a for a in self.agents if a != src]
         for d in targets:
             link = self.links[(src, d)]
+            # Start what can start first, so the queue bound sees the queue as it is now
+            # (inside min_dist it is empty: the link drains at once).
+            self._service(src, d, link, now)
             s = self._stats(src, d, topic)
             s.offered_msgs += 1
             s.offered_bytes += nbytes
             if self.max_queue and len(link.queue) >= self.max_queue:
-                s.dropped_msgs += 1
-                s.dropped_bytes += nbytes
+                s.drop(nbytes, 'queue')
                 continue
             link.queue.append((now, topic, payload, nbytes))
             s.queued += 1
-        self._start_transmissions(now)
+            self._service(src, d, link, now)
 
     def _start_transmissions(self, now):
         for (src, dst), link in self.links.items():
-            while link.queue:
-                sent, topic, payload, nbytes = link.queue[0]
-                start = max(sent, link.busy_until)
-                if start > now:
-                    break
-                link.queue.popleft()
-                s = self._stats(src, dst, topic)
-                s.queued -= 1
-                dist = self.distance(src, dst)
-                # Unknown position (no odometry yet) counts as out of range.
-                bps = self.model.bps(dist) if math.isfinite(dist) else 0.0
-                # The draw is taken for every message, so the sequence per link stays aligned.
-                draw = link.rng.random()
-                if bps <= 0.0:
-                    s.dropped_msgs += 1
-                    s.dropped_bytes += nbytes
-                    continue
-                tx = 0.0 if math.isinf(bps) else nbytes * 8.0 / bps
-                link.busy_until = start + tx
-                if draw < self.model.loss(dist):
-                    s.dropped_msgs += 1
-                    s.dropped_bytes += nbytes
-                    continue
-                arrival = start + tx + dist / self.sound_speed
-                self._seq += 1
-                heapq.heappush(self._in_flight, (arrival, self._seq,
-                                                 Delivery(src, dst, topic, payload, nbytes, sent, arrival)))
+            if link.queue or link.busy_until > now:
+                self._service(src, dst, link, now)
+
+    def _service(self, src, dst, link, now):
+        """Start every queued message of one link that can start by `now`."""
+        if not link.queue and link.busy_until <= now:
+            return
+        dist = self.distance(src, dst)
+        if math.isfinite(dist) and self.model.unlimited(dist):
+            self._cut_short(link, dist, now)
+        while link.queue:
+            sent, topic, payload, nbytes = link.queue[0]
+            start = max(sent, link.busy_until)
+            if start > now:
+                break
+            link.queue.popleft()
+            s = self._stats(src, dst, topic)
+            s.queued -= 1
+            # Unknown position (no odometry yet) counts as out of range.
+            bps = self.model.bps(dist) if math.isfinite(dist) else 0.0
+            # The draw is taken for every message, so the sequence per link stays aligned.
+            draw = link.rng.random()
+            if bps <= 0.0:
+                s.drop(nbytes, 'range')
+                continue
+            tx = 0.0 if math.isinf(bps) else nbytes * 8.0 / bps
+            link.busy_until = start + tx
+            if draw < self.model.loss(dist):
+                link.current = None
+                s.drop(nbytes, 'loss')
+                continue
+            arrival = start + tx + dist / self.sound_speed
+            self._seq += 1
+            delivery = Delivery(src, dst, topic, payload, nbytes, sent, arrival)
+            heapq.heappush(self._in_flight, (arrival, self._seq, delivery))
+            link.current = (self._seq, delivery)
+
+    def _cut_short(self, link, dist, now):
+        """The link is inside min_dist now: unlimited from here on, so a transmission begun at a
+        lower rate further away ends now, and the message on the air arrives after the
+        propagation delay only (if that is earlier than planned)."""
+        if link.busy_until <= now:
+            return
+        link.busy_until = now
+        if link.current is None:
+            return
+        seq, delivery = link.current
+        arrival = now + dist / self.sound_speed
+        if arrival < delivery.arrival:
+            self._cancelled.add(seq)
+            delivery.arrival = arrival
+            self._seq += 1
+            heapq.heappush(self._in_flight, (arrival, self._seq, delivery))
+            link.current = (self._seq, delivery)
 
     def advance(self, now):
         """Start what can start by `now` and return every delivery with arrival <= now."""
         self._start_transmissions(now)
         out = []
         while self._in_flight and self._in_flight[0][0] <= now:
-            _, _, d = heapq.heappop(self._in_flight)
+            _, seq, d = heapq.heappop(self._in_flight)
+            if seq in self._cancelled:
+                self._cancelled.discard(seq)
+                continue
             s = self._stats(d.src, d.dst, d.topic)
             s.delivered_msgs += 1
             s.delivered_bytes += d.nbytes
@@ -199,6 +254,8 @@ class Channel(object):
 
     def next_event(self):
         """Earliest future time at which something happens, or None (for efficient timers)."""
+        while self._in_flight and self._in_flight[0][1] in self._cancelled:
+            self._cancelled.discard(heapq.heappop(self._in_flight)[1])
         times = [a for a, _, _ in self._in_flight[:1]]
         for link in self.links.values():
             if link.queue:

@@ -100,8 +100,8 @@ def run_messages():
         (2.0, '/robot1/task_utility', Float32(0.0)),
         (2.0, '/robot1/taskstatus', _status('robot1', 5, 'assigned', 'robot2')),
         (2.0, '/BASE/mission_status', String(data='MISSION NOT VERIFIED: 1/4 tasks')),
-        # Task 5: robot2 won on authority, but robot1's best raw bid (3.0) beats robot2's (2.5):
-        # the wrong winner. Logged at three agents; the records' own bids look fine.
+        # Task 5: robot2 overturns robot1 (2.5 over 2.0), logged at three agents: one event; at
+        # 4.0 robot1 overturns it back with 3.0, but robot2's completion reached BASE first.
         (2.0, '/robot1/conflict', _conflict('robot1', 5, 'robot2', 2.5, 'robot1', 2.0)),
         (2.5, '/robot2/conflict', _conflict('robot2', 5, 'robot2', 2.5, 'robot1', 2.0)),
         (2.5, '/robot3/odom', _odom(0, 0, 10)),
@@ -246,16 +246,22 @@ def test_pngs_written_and_embedded_in_the_report(analysed):
 def test_conflicts_and_wrong_winners(analysed):
     out, r = analysed
     c = r['metrics']['conflicts']
+    # Events: task 5 robot2 over robot1 (logged at three agents, one event), 6, 7, and task 5
+    # robot1 over robot2 (flipped back). Task 5 ended with robot2 (BASE accepted its completion
+    # at 3.5) whose bid 2.5 is below robot1's 3.0 in their latest event: one wrong winner. Tasks 6
+    # and 7 never reached BASE completed: no final owner.
     assert (c['count'], c['wrong_winners'], c['records'], c['same_owner_records']) == (4, 1, 7, 1)
+    assert (c['conflicted_tasks'], c['unfinished_conflicted_tasks']) == (3, 2)
     rows = {(x['task'], x['winner'], x['loser']): x for x in c['rows']}
     assert set(rows) == {(5, 'robot2', 'robot1'), (6, 'robot3', 'robot2'), (7, 'robot1', 'robot3'),
                          (5, 'robot1', 'robot2')}
-    wrong = rows[(5, 'robot2', 'robot1')]
-    assert (wrong['winner_bid'], wrong['loser_bid'], wrong['wrong']) == (2.5, 3.0, True)
-    assert wrong['logged_at'] == ['BASE', 'robot1', 'robot2'] and wrong['first_time'] == 2.0
-    assert (rows[(6, 'robot3', 'robot2')]['wrong'], rows[(5, 'robot1', 'robot2')]['wrong']) == (False, False)
-    fallback = rows[(7, 'robot1', 'robot3')]
-    assert (fallback['winner_bid_source'], fallback['winner_bid'], fallback['loser_bid']) == ('conflict', 4.0, 1.0)
+    first = rows[(5, 'robot2', 'robot1')]
+    assert (first['winner_bid'], first['loser_bid']) == (2.5, 2.0)
+    assert first['logged_at'] == ['BASE', 'robot1', 'robot2'] and first['first_time'] == 2.0
+    tasks = {t['task']: t for t in c['tasks']}
+    assert tasks[5] == {'task': 5, 'final_owner': 'robot2', 'events': 2, 'wrong': True,
+                        'beaten': [{'robot': 'robot1', 'final_bid': 2.5, 'robot_bid': 3.0}]}
+    assert tasks[6]['final_owner'] is None and tasks[7]['wrong'] is None
 
 
 def test_packet_sizes_and_channel_use(analysed):
@@ -307,7 +313,7 @@ def test_report_and_metrics_json(analysed):
     assert m['verdict'] == {'text': 'MISSION VERIFIED: 4/4 tasks', 'verified': True, 'time': 4.75}
     report = (out / 'report.md').read_text()
     for needle in ['| channel | test2 |', '| seed | 7 |', '| speed factor | 2 |', 'missions/grid.yaml',
-                   '**MISSION VERIFIED: 4/4 tasks**', '| 4 | 1 | 7 | 1 |',
+                   '**MISSION VERIFIED: 4/4 tasks**', '| 4 | 1 | 3 | 2 | 7 | 1 |',
                    '| Trust | TrustTable | 30 | delivered |', '| BASE | robot1 | 3 | 2 | 1 |',
                    '| robot1 | 2 | 7, 9 | 17 |', 'Mission time (last task\'s first completion report): **4.5 s**']:
         assert needle in report, needle

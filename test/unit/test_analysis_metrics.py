@@ -58,31 +58,92 @@ def test_trust_series_fills_absent_agents_with_zero_and_skips_self():
         'r3': [(1.0, 0.25), (3.0, 0.0)]}
 
 
-def _c(t, agent, task, winner, loser, wbid, lbid):
-    return {'t': t, 'agent': agent, 'task': task, 'winner_owner': winner, 'loser_owner': loser,
-            'winner_bid': wbid, 'loser_bid': lbid}
+def _c(t, agent, task, winner, loser, wbid, lbid, wstamp=None, lstamp=None, wdec=None, ldec=None):
+    """A conflict record as bagreader makes it: winner overturned loser at `agent`."""
+    return {'t': t, 'agent': agent, 'task': task,
+            'winner_owner': winner, 'winner_decider': wdec or winner, 'winner_bid': wbid,
+            'winner_stamp': wstamp,
+            'loser_owner': loser, 'loser_decider': ldec or loser, 'loser_bid': lbid,
+            'loser_stamp': lstamp}
 
 
-def test_conflicts_dedupe_and_wrong_winner_from_raw_bids():
-    bids = [{'sender': 'r1', 'task': 5, 'bid': 2.0}, {'sender': 'r1', 'task': 5, 'bid': 3.0},
-            {'sender': 'r2', 'task': 5, 'bid': 2.5}]
-    conflicts = [_c(2.0, 'r1', 5, 'r2', 'r1', 2.5, 2.0),    # record says right winner ...
-                 _c(2.5, 'r2', 5, 'r2', 'r1', 2.5, 2.0),    # ... same conflict, other agent
-                 _c(3.0, 'r1', 7, 'r1', 'r3', 1.0, 1.25),   # no raw bids: record decides
-                 _c(3.5, 'r2', 8, 'r1', 'r1', 1.0, 9.0)]    # same owner: no reassignment
-    got = metrics.conflict_table(conflicts, bids)
-    assert (got['count'], got['wrong_winners'], got['records'], got['same_owner_records']) == (2, 2, 4, 1)
-    first, second = got['rows']
-    # ... but r1's best raw bid (3.0) beat r2's (2.5): a wrong winner.
-    assert first == {'task': 5, 'winner': 'r2', 'loser': 'r1', 'winner_bid': 2.5, 'loser_bid': 3.0,
-                     'winner_bid_source': 'bid', 'loser_bid_source': 'bid', 'wrong': True,
-                     'logged_at': ['r1', 'r2'], 'first_time': 2.0}
-    assert (second['winner_bid_source'], second['loser_bid'], second['wrong']) == ('conflict', 1.25, True)
+def _done(t, task, robot, agent='BASE'):
+    return {'t': t, 'agent': agent, 'task': task, 'status': 'completed', 'owner': robot,
+            'sender': robot, 'stamp': t}
+
+
+def test_bids_compared_are_the_bids_of_the_two_decisions_not_the_best_bid_of_the_run():
+    # r2 (bid 0.2) overturned r1 (bid 0.5) and completed it; the old rule used each robot's best
+    # raw bid of the whole run (r2 once bid 0.9) and called this right. The decisions' bids say
+    # the winner was worse: a wrong winner.
+    conflicts = [_c(10.0, 'r3', 5, 'r2', 'r1', 0.2, 0.5, wstamp=9.0, lstamp=4.0)]
+    got = metrics.conflict_table(conflicts, [_done(30.0, 5, 'r2')])
+    assert (got['count'], got['wrong_winners']) == (1, 1)
+    assert got['tasks'] == [{'task': 5, 'final_owner': 'r2', 'events': 1, 'wrong': True,
+                             'beaten': [{'robot': 'r1', 'final_bid': 0.2, 'robot_bid': 0.5}]}]
+
+
+def test_a_flip_flop_that_ends_with_the_better_bidder_is_no_wrong_winner():
+    # r2 -> r1 (r1 overturns with a worse bid) -> r2 (overturned back): ends with r2, the better.
+    conflicts = [_c(10.0, 'r3', 5, 'r1', 'r2', 0.3, 0.6, wstamp=9.0, lstamp=4.0),
+                 _c(20.0, 'r3', 5, 'r2', 'r1', 0.6, 0.3, wstamp=19.0, lstamp=9.0)]
+    got = metrics.conflict_table(conflicts, [_done(30.0, 5, 'r2')])
+    assert (got['count'], got['wrong_winners'], got['conflicted_tasks']) == (2, 0, 1)
+    # The same events ending with r1 (it completed first) are one wrong winner, not two.
+    got = metrics.conflict_table(conflicts, [_done(30.0, 5, 'r1'), _done(31.0, 5, 'r2')])
+    assert (got['count'], got['wrong_winners']) == (2, 1)
+
+
+def test_a_completer_that_lost_the_overturn_still_beat_the_winner():
+    # r1 (0.9) overturned r2 (0.4), but r2 was out of contact and completed first: the task
+    # ended with the inferior bidder.
+    conflicts = [_c(10.0, 'BASE', 7, 'r1', 'r2', 0.9, 0.4, wstamp=9.0, lstamp=3.0)]
+    assert metrics.conflict_table(conflicts, [_done(12.0, 7, 'r2')])['wrong_winners'] == 1
+    assert metrics.conflict_table(conflicts, [_done(12.0, 7, 'r1')])['wrong_winners'] == 0
+
+
+def test_one_overturn_logged_at_several_agents_counts_once_a_later_round_again():
+    a = dict(wstamp=9.0, lstamp=4.0)
+    b = dict(wstamp=29.0, lstamp=24.0)   # the same pair, decided again in a later round
+    conflicts = [_c(10.0, 'r1', 5, 'r2', 'r1', 0.6, 0.5, **a),
+                 _c(10.5, 'r3', 5, 'r2', 'r1', 0.6, 0.5, **a),
+                 _c(11.0, 'BASE', 5, 'r2', 'r1', 0.6, 0.5, **a),
+                 _c(30.0, 'r1', 5, 'r2', 'r1', 0.6, 0.5, **b),
+                 _c(31.0, 'r3', 8, 'r1', 'r1', 1.0, 9.0)]   # same owner: no reassignment
+    got = metrics.conflict_table(conflicts, [_done(40.0, 5, 'r2')])
+    assert (got['count'], got['records'], got['same_owner_records']) == (2, 5, 1)
+    first = got['rows'][0]
+    assert (first['logged_at'], first['first_time'], first['winner_stamp'], first['loser_stamp']) == (
+        ['BASE', 'r1', 'r3'], 10.0, 9.0, 4.0)
+    # The decider is part of a decision: another decider's overturn of the same owners is another event.
+    other = _c(12.0, 'r3', 5, 'r2', 'r1', 0.6, 0.5, wdec='BASE', **a)
+    assert metrics.conflict_table(conflicts + [other], [])['count'] == 3
+
+
+def test_unfinished_conflicted_task_has_no_final_owner_and_is_counted_apart():
+    conflicts = [_c(10.0, 'r1', 5, 'r2', 'r1', 0.1, 0.5, wstamp=9.0, lstamp=4.0)]
+    # A completion only robot-side (never reached BASE) does not make a final owner.
+    got = metrics.conflict_table(conflicts, [_done(20.0, 5, 'r2', agent='r2')])
+    assert (got['wrong_winners'], got['unfinished_conflicted_tasks']) == (0, 1)
+    assert got['tasks'][0]['final_owner'] is None and got['tasks'][0]['wrong'] is None
 
 
 def test_equal_bids_are_not_a_wrong_winner():
-    got = metrics.conflict_table([_c(1.0, 'a', 1, 'r1', 'r2', 2.0, 2.0)], [])
+    got = metrics.conflict_table([_c(1.0, 'a', 1, 'r1', 'r2', 2.0, 2.0)], [_done(2.0, 1, 'r1')])
     assert (got['count'], got['wrong_winners']) == (1, 0)
+
+
+def test_final_owner_is_the_first_completion_base_accepted():
+    statuses = [_done(5.0, 1, 'r2', agent='r2'), _done(7.0, 1, 'r3'), _done(6.0, 1, 'r1'),
+                _done(9.0, 2, 'r3')]
+    assert metrics.final_owners(statuses) == {1: 'r1', 2: 'r3'}
+
+
+def test_decisions_are_counted_once_however_many_agents_accepted_them():
+    dec = {'status': 'assigned', 'owner': 'r1', 'sender': 'BASE', 'task': 3, 'stamp': 4.0}
+    statuses = [dict(dec, t=4.0, agent='BASE'), dict(dec, t=4.5, agent='r1'), dict(dec, t=4.7, agent='r2'),
+                dict(dec, t=25.0, agent='BASE', stamp=24.0)]
+    assert metrics.mission_table(statuses, ['r1'], {})['decisions'] == 2
 
 
 def _link(src, dst, topic, om, ob, dm, db, xm=0, xb=0, lat=0.0, mx=0.0):
@@ -141,3 +202,29 @@ def test_verdict_last_message_decides():
 def test_markdown_cells():
     assert fmt(None) == '—' and fmt(0.5) == '0.5' and fmt(2.0) == '2' and fmt(math.inf) == '∞'
     assert md_table(['a', 'b'], [[1, 'x|y']]) == '| a | b |\n|---|---|\n| 1 | x\\|y |'
+
+
+def _relay(t, agent, d, sender, stamp, id_=None):
+    return {'t': t, 'agent': agent, 'dir': d, 'sender': sender, 'id': id_ or sender, 'stamp': stamp}
+
+
+def test_state_delivery_by_band():
+    odom = {'r1': [(0.0, 0, 0, 0)], 'r2': [(0.0, 5, 0, 0), (10.0, 15, 0, 0)]}
+    relays = [
+        _relay(1.0, 'r1', 'out', 'r1', 1.0),     # r1-r2 5 m inside; r1-BASE 0 m inside
+        _relay(1.05, 'r2', 'in', 'r1', 1.0),
+        _relay(1.0, 'BASE', 'in', 'r1', 1.0),
+        _relay(11.0, 'r1', 'out', 'r1', 11.0),   # r1-r2 15 m in the band: lost; BASE gets it
+        _relay(11.1, 'BASE', 'in', 'r1', 11.0),
+        _relay(12.0, 'r2', 'out', 'r2', 12.0),   # r2-r1 15 m: arrives 2 s late; r2-BASE 15 m: lost
+        _relay(14.0, 'r1', 'in', 'r2', 12.0),
+        _relay(0.5, 'r2', 'in', 'r1', 11.0),     # a receipt before the send matches nothing
+    ]
+    got = metrics.state_delivery_by_band(relays, odom, ['BASE', 'r1', 'r2'], 7.0, 20.0,
+                                         fixed={'BASE': (0, 0, 0)})
+    assert got['inside'] == {'offered': 3, 'delivered': 3, 'lost': 0, 'lost_share': 0.0,
+                             'latency_median': pytest.approx(0.05), 'latency_p95': pytest.approx(0.1),
+                             'latency_max': pytest.approx(0.1)}
+    assert (got['band']['offered'], got['band']['delivered'], got['band']['lost']) == (3, 1, 2)
+    assert got['band']['latency_max'] == pytest.approx(2.0)
+    assert got['beyond']['offered'] == 0 and got['beyond']['lost_share'] is None
