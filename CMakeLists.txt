@@ -9,6 +9,7 @@ add_message_files(FILES
   Bid.msg
   ChannelStats.msg
   Conflict.msg
+  FaultEvent.msg
   IdStamp.msg
   IdStampArray.msg
   IdVal.msg
@@ -28,6 +29,7 @@ set(NODE_SCRIPTS
   nodes/auction
   nodes/authority
   nodes/bidding
+  nodes/batch
   nodes/biddingstate
   nodes/clock
   nodes/execution
@@ -42,7 +44,8 @@ set(NODE_SCRIPTS
   nodes/trust
   nodes/trusttimespagerank
   nodes/vehicle_simulator
-  scripts/run_scenario analysis/analyse_bag)
+  nodes/visualizer
+  scripts/run_scenario scripts/replay_play scripts/record_when_ready analysis/analyse_bag analysis/summarise_seeds)
 
 catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -11,9 +11,26 @@ SPEED ?= 5
 OUT ?= results/$(TEST)
 MISSION ?= $(CURDIR)/config/missions/default.yaml
 TIME_LIMIT ?= 3000
-SCENARIO_ARGS = duration:=0 agents:=$(AGENTS) seed:=$(SEED) speed:=$(SPEED) mission:=$(MISSION) time_limit:=$(TIME_LIMIT)
+# RUNTIME: live = one process per node (run_scenario); batch = one process, exact sim time (nodes/batch)
+RUNTIME ?= live
+# FAULTS: a fault file (config/faults/*.yaml, format in src/swarm_main/faults.py), empty = none;
+# RECOVERY=true: owner liveness releases a lost robot's tasks (issue 12), default false (thesis)
+FAULTS ?=
+RECOVERY ?= false
+SCENARIO_ARGS = duration:=0 agents:=$(AGENTS) seed:=$(SEED) speed:=$(SPEED) mission:=$(MISSION) time_limit:=$(TIME_LIMIT) \
+  $(if $(FAULTS),faults:=$(abspath $(FAULTS))) recovery:=$(RECOVERY)
 
-.PHONY: all setup run reproduce test lint bench clean
+# The variables above are checked before anything is set up or run (src/swarm_main/scenario_args.py):
+# a bad one stops make with one line naming it (make's $(error), status 2).
+ifneq ($(filter all run reproduce,$(or $(MAKECMDGOALS),all)),)
+VARIABLE_ERROR := $(shell /usr/bin/python3 src/swarm_main/scenario_args.py --make 'TEST=$(TEST)' 'AGENTS=$(AGENTS)' \
+  'SEED=$(SEED)' 'SPEED=$(SPEED)' 'MISSION=$(MISSION)' 'TIME_LIMIT=$(TIME_LIMIT)' 'RUNTIME=$(RUNTIME)')
+ifneq ($(VARIABLE_ERROR),)
+$(error $(VARIABLE_ERROR))
+endif
+endif
+
+.PHONY: all setup run reproduce sensitivity improved test lint bench clean view replay faults
 all: run
 
 setup:
@@ -22,19 +39,83 @@ setup:
 ## The main job: thesis Test 2 (or TEST=...) until the mission is verified or TIME_LIMIT sim
 ## seconds pass; the bag, figures and report.md land in $(OUT)/.
 run: setup
-	@bash scripts/experiment $(TEST) $(OUT) $(SCENARIO_ARGS)
+	@RUNTIME=$(RUNTIME) bash scripts/experiment $(TEST) $(OUT) $(SCENARIO_ARGS)
 
-## Tests 1-4 the same way, then results/summary.md next to the thesis's numbers.
+## Tests 1-4 over SEEDS seeds each (default 20) on the batch runtime, JOBS worker processes
+## (default: every core), then results/summary.md, summary.json and summary_*.png: medians and
+## 95 % bootstrap intervals next to the thesis's numbers, and every claim with a verdict
+## (analysis/multiseed.py). Seed N of test T lands in results/T/seeds/seedN/ (bag, metrics.json,
+## report.md, figures). LIVE=1: the four tests once each as live ROS runs, as before.
+SEEDS ?= 20
+JOBS ?= $(shell nproc 2>/dev/null || echo 1)
+SENS_SEEDS ?= 5
+LIVE ?= 0
+BATCH_ARGS = agents:=$(AGENTS) mission:=$(MISSION) time_limit:=$(TIME_LIMIT) duration:=0 jobs:=$(JOBS)
+CHECK_COUNTS = for v in 'SEEDS=$(SEEDS)' 'JOBS=$(JOBS)' 'SENS_SEEDS=$(SENS_SEEDS)'; do \
+	  [[ "$${v\#*=}" =~ ^[1-9][0-9]*$$ ]] || { echo "$$v: valid: a whole number >= 1" >&2; exit 2; }; done
 reproduce: setup
+ifeq ($(LIVE),1)
 	@for t in test1 test2 test3 test4; do \
 	  bash scripts/experiment $$t results/$$t $(SCENARIO_ARGS) || echo "reproduce: $$t ended with status $$?"; \
 	done
 	@/usr/bin/python3 analysis/analyse_bag --summary results results/summary.md
 	@echo "reproduce: summary at results/summary.md"
+else
+	@$(CHECK_COUNTS)
+	@source build/setup.bash && start=$$(date +%s) && for t in test1 test2 test3 test4; do \
+	  rm -rf results/$$t/seeds; \
+	  rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SEEDS) - 1)) out:=results/$$t/seeds $(BATCH_ARGS) \
+	    || echo "reproduce: $$t ended with status $$? (see results/$$t/seeds/seeds.json)"; \
+	done && /usr/bin/python3 analysis/summarise_seeds results \
+	  && echo "reproduce: $(SEEDS) seeds x 4 tests in $$(( $$(date +%s) - start )) s wall; summary at results/summary.md"
+endif
+
+## One parameter at a time on Tests 2 and 4 with SENS_SEEDS seeds (default 5) -> results/sensitivity.md.
+## Each point is results/sensitivity/<name>=<value>/<test>/seed<N>/; the names are those of
+## analysis/multiseed.py SWEEP_DEFAULTS, the parameters the batch runner's set:= overrides.
+SWEEP = reward_k=0.6:/*/statemessagemanagement/reward_k=0.6 reward_k=0.9:/*/statemessagemanagement/reward_k=0.9 \
+  relay_threshold=1.0:/*/statemessagemanagement/relay_threshold=1.0 relay_threshold=5.0:/*/statemessagemanagement/relay_threshold=5.0 \
+  max_queue=5:/globalsync/max_queue=5 max_queue=80:/globalsync/max_queue=80 \
+  max_loss=0.2:/globalsync/max_loss=0.2 max_loss=0.8:/globalsync/max_loss=0.8 \
+  bid_period=5.0:/biddingstate/bid_period=5.0 bid_period=30.0:/biddingstate/bid_period=30.0 \
+  state_rate=0.5:/*/localstatemessage/state_rate=0.5,/*/statemessagemanagement/send_rate=0.5 \
+  state_rate=2.0:/*/localstatemessage/state_rate=2.0,/*/statemessagemanagement/send_rate=2.0
+sensitivity: setup
+	@$(CHECK_COUNTS)
+	@source build/setup.bash && set -f && start=$$(date +%s) && rm -rf results/sensitivity && \
+	for t in test2 test4; do \
+	  rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SENS_SEEDS) - 1)) \
+	    out:=results/sensitivity/default/$$t $(BATCH_ARGS) || echo "sensitivity: default $$t: status $$?"; \
+	  for point in $(SWEEP); do \
+	    rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SENS_SEEDS) - 1)) set:=$${point#*:} \
+	      out:=results/sensitivity/$${point%%:*}/$$t $(BATCH_ARGS) || echo "sensitivity: $${point%%:*} $$t: status $$?"; \
+	  done; \
+	done && /usr/bin/python3 analysis/summarise_seeds --sensitivity results/sensitivity results/sensitivity.md \
+	  && echo "sensitivity: $$(( $$(date +%s) - start )) s wall; table at results/sensitivity.md"
+
+## Issue 13: faithful mode, each option alone and `mode:=improved`, Tests 1-4 (batch, IMPROVED_SEEDS
+## seeds each) -> results/improved/table.md. Long (about an hour of CPU at 20 seeds); not in `make test`.
+IMPROVED_SEEDS ?= 0-19
+improved: setup
+	@source build/setup.bash && SEEDS=$(IMPROVED_SEEDS) OUT=results/improved EXTRA=1 bash scripts/improved_table
+
+## Issue 12's table: Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
+## vs RECOVERY, FAULT_SEEDS seeds each (default 20), batch runtime -> results/faults/faults.md.
+FAULT_SEEDS ?= 20
+faults: setup
+	@source build/setup.bash && scripts/faults_table seeds:=0-$$(($(FAULT_SEEDS) - 1)) jobs:=$(JOBS) out:=results/faults
 
 ## Every unit, integration and rostest test; non-zero if any fails.
 test: setup
 	@bash scripts/run_tests.sh
+
+## RViz on the live view (issue 15): next to a scenario started with view:=true (export the
+## ROS_MASTER_URI that run_scenario prints first); `make replay BAG=run.bag` replays a bag into it.
+view: setup
+	@source build/setup.bash && roslaunch adaptive_autonomy view.launch
+replay: setup
+	@[ -n "$(BAG)" ] || { echo "replay: BAG=path/to/run.bag is missing" >&2; exit 2; }
+	@source build/setup.bash && roslaunch adaptive_autonomy replay.launch bag:=$(abspath $(BAG))
 
 lint: setup
 	catkin_lint -W2 --offline --strict build/.ws/src/adaptive_autonomy

@@ -23,11 +23,15 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>rviz</exec_depend>   <!-- the live view and replay (issue 15); Mesa GL: libgl1-mesa-dri -->
   <exec_depend condition="$ROS_PYTHON_VERSION == 3">python3-numpy</exec_depend>
   <exec_depend condition="$ROS_PYTHON_VERSION == 3">python3-matplotlib</exec_depend>
   <exec_depend condition="$ROS_PYTHON_VERSION == 3">python3-yaml</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>xvfb</test_depend>   <!-- the RViz screenshot test -->
   <test_depend condition="$ROS_PYTHON_VERSION == 3">python3-pytest</test_depend>
   <test_depend condition="$ROS_PYTHON_VERSION == 3">python3-networkx</test_depend>
   <test_depend condition="$ROS_PYTHON_VERSION == 3">python3-scipy</test_depend>

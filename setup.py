@@ -3,6 +3,7 @@ from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
 setup(**generate_distutils_setup(
-    packages=['swarm_main', 'task_allocation', 'pagerank_trust'],
+    packages=['swarm_main', 'swarm_main.nodes', 'swarm_main.batch', 'task_allocation', 'task_allocation.nodes',
+              'pagerank_trust', 'pagerank_trust.nodes'],
     package_dir={'': 'src'},
 ))

@@ -1,7 +1,11 @@
 """Read a recorded run (rosbag) into plain data for ``analysis.metrics``.
 
 ``read_run(path)`` returns a ``RunData`` of lists and dicts; nothing of it refers to ROS types.
-Times are the bag's message times (sim time) in seconds relative to the bag start.
+Times are the bag's message times in sim seconds since the clock started: the clock node starts
+sim time at 0 (``swarm_main.simclock``), so a time here is the ROS time the nodes saw, the time
+the monitor's verdict and log lines give. A bag not on sim time (start above ``WALL_CLOCK``,
+i.e. wall-clock stamps) is timed from its own start instead; ``RunData.time_origin`` says which.
+The recorder may start a few seconds after the clock, so the first message need not be at 0.
 
 A bag from a run that was stopped early has no index: ``rosbag record`` leaves
 ``NAME.bag.active``, and a recorder killed while closing leaves a ``.bag`` whose index is cut
@@ -23,7 +27,11 @@ topic                      type                            RunData field
 /<agent>/bid               adaptive_autonomy/Bid           bids [record]
 /<agent>/conflict          adaptive_autonomy/Conflict      conflicts [record]
 /<agent>/taskstatus        adaptive_autonomy/TaskStatus    taskstatus [record]
-/channel/stats             adaptive_autonomy/ChannelStats  channel_links [last per link/topic]
+/BASE/in/taskstatus        adaptive_autonomy/TaskStatus    base_in_taskstatus [record]
+/BASE/state                adaptive_autonomy/StateRelay    base_position [(t, x, y, z)]
+/channel/stats             adaptive_autonomy/ChannelStats  channel_links [last per link/topic];
+                                                           dropped_loss/_range/_queue None in
+                                                           bags older than those fields
 /<agent>/mission_status    std_msgs/String                 mission_status [(t, text)]
 /scenario                  std_msgs/String (YAML)          scenario (dict or None)
 =========================  ==============================  ==================================
@@ -48,6 +56,11 @@ _SERIES_TOPICS = {'MyPagerank': 'pagerank', 'battery': 'battery',
 _LINK_FIELDS = ('offered_msgs', 'offered_bytes', 'delivered_msgs', 'delivered_bytes',
                 'dropped_msgs', 'dropped_bytes', 'queue_length')
 _LINK_FLOATS = ('mean_latency', 'max_latency', 'distance', 'bps')
+_LINK_CAUSES = ('dropped_loss', 'dropped_range', 'dropped_queue',   # added to LinkStats 2026-12
+                'dropped_fault',                                    # issue 12 (faults)
+                'dropped_bad_tag', 'dropped_unknown_sender', 'dropped_replay',   # issue 14 (wire)
+                'dropped_sender_mismatch', 'dropped_undecodable')
+WALL_CLOCK = 1e8   # s: a bag starting later than this (3 years of sim time) is on wall-clock time
 
 
 @dataclass
@@ -57,6 +70,7 @@ class RunData:
     name: str
     reindexed: bool = False
     start_time: float = 0.0        # bag start, absolute sim time in seconds
+    time_origin: float = 0.0       # subtracted from every stamp: 0 (sim time) or the bag start
     duration: float = 0.0          # bag end - bag start
     message_count: int = 0         # all messages in the bag, read or not
     agents: list = field(default_factory=list)
@@ -70,6 +84,8 @@ class RunData:
     bids: list = field(default_factory=list)
     conflicts: list = field(default_factory=list)
     taskstatus: list = field(default_factory=list)
+    base_in_taskstatus: list = field(default_factory=list)   # what reached BASE (the monitor's input)
+    base_position: list = field(default_factory=list)        # BASE's own state: [(t, x, y, z)]
     channel_links: list = field(default_factory=list)
     channel_messages: int = 0
     channel_last_time: float = None  # time of the last /channel/stats (the counters' end)
@@ -79,6 +95,8 @@ class RunData:
     state_relays: list = field(default_factory=list)
     scenario: dict = None
     scenario_text: str = None
+    # /scenario/faults (issue 12): {'t', 'kind', 'subject', 'starting', 'index'}, repeats removed
+    faults: list = field(default_factory=list)
 
 
 def bag_name(path):
@@ -186,7 +204,7 @@ _AGENT_TOPICS = set(_SERIES_TOPICS) | {'odom', 'TrustTable', 'bid', 'conflict', 
 
 def _wanted(topic):
     """Only the topics the analysis uses are deserialised (not the relayed in/ and out/ ones)."""
-    if topic in ('/scenario', '/channel/stats'):
+    if topic in ('/scenario', '/channel/stats', '/BASE/in/taskstatus', '/BASE/state', '/scenario/faults'):
         return True
     if _relayed_state(topic):
         return True
@@ -215,9 +233,10 @@ def read_run(path):
         run.reindexed = reindexed
         if bag.get_message_count() == 0:
             return run
-        t0 = bag.get_start_time()
-        run.start_time = t0
-        run.duration = bag.get_end_time() - t0
+        start = bag.get_start_time()
+        run.start_time = start
+        run.duration = bag.get_end_time() - start
+        t0 = run.time_origin = start if start > WALL_CLOCK else 0.0
         run.message_count = bag.get_message_count()
         agents = set()
         topics = [tp for tp in bag.get_type_and_topic_info().topics if _wanted(tp)]
@@ -233,6 +252,12 @@ def read_run(path):
                 if not isinstance(run.scenario, dict):
                     run.scenario = None
                 continue
+            if topic == '/scenario/faults':   # globalsync repeats them for late recorders
+                rec = {'t': msg.stamp.to_sec() - t0, 'kind': msg.kind, 'subject': msg.subject,
+                       'starting': bool(msg.starting), 'index': int(msg.index)}
+                if rec not in run.faults:
+                    run.faults.append(rec)
+                continue
             if topic == '/channel/stats':
                 run.channel_messages += 1
                 run.channel_last_time = t
@@ -240,12 +265,23 @@ def read_run(path):
                     rec = {'src': ln.src, 'dst': ln.dst, 'topic': ln.topic}
                     rec.update({f: int(getattr(ln, f)) for f in _LINK_FIELDS})
                     rec.update({f: float(getattr(ln, f)) for f in _LINK_FLOATS})
+                    rec.update({f: (int(getattr(ln, f)) if hasattr(ln, f) else None)
+                                for f in _LINK_CAUSES})
                     links[(ln.src, ln.dst, ln.topic)] = rec  # cumulative: the last one counts
                 continue
             relayed = _relayed_state(topic)
             if relayed is not None:
                 run.state_relays.append({'t': t, 'agent': relayed[0], 'dir': relayed[1],
                                          'sender': msg.sender, 'id': msg.id, 'stamp': msg.stamp.to_sec()})
+                continue
+            if topic == '/BASE/in/taskstatus':
+                run.base_in_taskstatus.append({'t': t, 'agent': 'BASE', 'sender': msg.sender,
+                                               'task': int(msg.id), 'status': msg.status,
+                                               'owner': msg.owner})
+                continue
+            if topic == '/BASE/state':
+                if msg.id == 'BASE':   # BASE's own state, not one it relays
+                    run.base_position.append((t, msg.pos.x, msg.pos.y, msg.pos.z))
                 continue
             parts = _split(topic)
             if parts is None:

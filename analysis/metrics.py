@@ -2,7 +2,7 @@
 
 Every function takes lists of ``(t, value)`` tuples, dicts and plain records as produced by
 ``analysis.bagreader`` and returns plain data, so each number in the report can be checked
-against hand-computed values. Times are seconds relative to the bag start.
+against hand-computed values. Times are sim seconds since the clock started (analysis.bagreader).
 
 Rules that decide a number (also stated in the report):
 
@@ -295,20 +295,24 @@ def link_table(links):
     return rows
 
 
-def _position_at(track, times, t):
-    i = bisect.bisect_right(times, t + 1e-9) - 1
+def _position_before(track, times, t):
+    """The latest pose strictly before t: what the channel knew when the state was sent (an
+    odometry message stamped t may be handled after a state sent at t)."""
+    i = bisect.bisect_left(times, t - 1e-9) - 1
     return track[i][1:4] if i >= 0 else None
 
 
-def state_delivery_by_band(state_relays, odom, agents, min_dist, max_dist, fixed=None):
+def state_delivery_by_band(state_relays, odom, agents, min_dist, max_dist, fixed=None, tail=1.0):
     """Delivery of relayed states by the distance between sender and receiver when sent.
 
     ``state_relays``: records {'t', 'agent', 'dir' ('out'/'in'), 'sender', 'id', 'stamp'} of
     /<agent>/out/state and /<agent>/in/state. Every state an agent sent is one offer to every
     other agent of ``agents``; it counts as delivered when the receiver's in/state carries the
-    same (sender, id, stamp) at or after the send (each receipt matches the earliest open offer).
-    Distances from the latest odometry at or before the send (``fixed``: {agent: (x, y, z)} for
-    agents without odometry, e.g. BASE); offers with a position unknown are left out. Bands:
+    same (sender, id, stamp) at or after the send (a relay may send one state twice: a receipt
+    counts for the latest earlier offer of that state still open).
+    Distances from the latest odometry before the send (``fixed``: {agent: (x, y, z)} for
+    agents without odometry, e.g. BASE); offers with a position unknown, and offers in the last
+    ``tail`` seconds of the recording (the run ended before they could arrive), are left out. Bands:
     ``inside`` (d < min_dist, unlimited in the thesis's model), ``band`` (min_dist <= d <
     max_dist), ``beyond``. Returns {band: {'offered', 'delivered', 'lost', 'lost_share',
     'latency_median', 'latency_p95', 'latency_max'}} (latency s; None without deliveries).
@@ -319,15 +323,18 @@ def state_delivery_by_band(state_relays, odom, agents, min_dist, max_dist, fixed
 
     def where(agent, t):
         if agent in tracks:
-            return _position_at(tracks[agent], times[agent], t)
+            return _position_before(tracks[agent], times[agent], t)
         return fixed.get(agent)
 
-    received = {}
-    for r in sorted((r for r in state_relays if r['dir'] == 'in'), key=lambda r: r['t']):
-        received.setdefault((r['agent'], r['sender'], r['id'], r['stamp']), []).append(r['t'])
-    used = {}
+    end = max((r['t'] for r in state_relays), default=0.0)
+
+    # Offers by (receiver, sender, id, stamp); a relay may send one state twice, so a receipt
+    # counts for the latest offer of that state sent at or before it that is still open.
+    offers = {}
     out = {b: {'offered': 0, 'delivered': 0, '_lat': []} for b in ('inside', 'band', 'beyond')}
     for r in sorted((r for r in state_relays if r['dir'] == 'out'), key=lambda r: r['t']):
+        if r['t'] > end - tail:
+            continue
         src = r['agent']
         p_src = where(src, r['t'])
         for dst in agents:
@@ -338,17 +345,16 @@ def state_delivery_by_band(state_relays, odom, agents, min_dist, max_dist, fixed
                 continue
             d = math.dist(p_src, p_dst)
             band = 'inside' if d < min_dist else ('band' if d < max_dist else 'beyond')
-            row = out[band]
-            row['offered'] += 1
-            key = (dst, r['sender'], r['id'], r['stamp'])
-            arrivals = received.get(key, [])
-            i = used.get(key, 0)
-            while i < len(arrivals) and arrivals[i] < r['t'] - 1e-9:
-                i += 1
-            if i < len(arrivals):
-                row['delivered'] += 1
-                row['_lat'].append(arrivals[i] - r['t'])
-                used[key] = i + 1
+            out[band]['offered'] += 1
+            offers.setdefault((dst, r['sender'], r['id'], r['stamp']), []).append([r['t'], band, False])
+    for r in sorted((r for r in state_relays if r['dir'] == 'in'), key=lambda r: r['t']):
+        candidates = offers.get((r['agent'], r['sender'], r['id'], r['stamp']), [])
+        open_before = [o for o in candidates if not o[2] and o[0] <= r['t'] + 1e-9]
+        if open_before:
+            offer = open_before[-1]
+            offer[2] = True
+            out[offer[1]]['delivered'] += 1
+            out[offer[1]]['_lat'].append(r['t'] - offer[0])
     for row in out.values():
         lat = sorted(row.pop('_lat'))
         row['lost'] = row['offered'] - row['delivered']

@@ -3,26 +3,42 @@
 ``compute(run, dt)`` is pure (RunData in, plain data out). ``analyse_bag(path, outdir)`` does the
 whole job for one bag and ``analyse_path(path, outdir)`` for a bag or a folder of bags.
 
-metrics.json (schema 1) holds every table number:
+metrics.json (schema 2) holds every table number. Every time in it is sim seconds since the clock
+started (``time_origin`` 0; schema 1 timed from the bag start), or seconds since the bag start for
+a bag not on sim time (``time_origin`` = the bag start).
 
-* ``bag``, ``source``, ``reindexed``, ``start_time`` (absolute sim s), ``duration`` (s), ``messages``
+* ``bag``, ``source``, ``reindexed``, ``start_time`` (absolute sim s), ``duration`` (s), ``messages``,
+  ``time_origin`` (s subtracted from every stamp)
 * ``config``: ``present`` (bool) and channel, agents, seed, speed, mission, min_dist, max_dist,
   max_bps from /scenario (null when absent; infinite values as the string "inf")
 * ``verdict``: ``text``, ``verified`` (true/false/null), ``time`` (s)
 * ``agents``, ``robots``; ``pagerank_final`` {agent: last PageRank}
-* ``conflicts``: metrics.conflict_table: ``count``, ``wrong_winners``, ``records``,
-  ``same_owner_records``, ``conflicted_tasks``, ``unfinished_conflicted_tasks``, ``rows`` (one
-  per overturn event), ``tasks`` (one per task with a conflict)
+* ``conflicts``: ``count``, ``wrong_winners``, ``records``, ``same_owner_records``, ``rows`` [task,
+  winner, loser, winner_bid, loser_bid, winner_bid_source, loser_bid_source, wrong, logged_at,
+  first_time]
 * ``packets``: ``duration`` (s the counters cover), ``stats_messages``, ``types`` {State, Statestamp,
   Trust, Bidd, Taskstatus, Task, other: {topic, offered/delivered/dropped _msgs/_bytes,
   mean_bytes, basis, links, senders, bps_offered, bps_delivered, bps_per_link, bps_per_sender}}
 * ``trust_bps_per_agent``: packets.types.Trust.bps_per_link (the thesis's 120 bps)
 * ``mission``: ``mission_time``, ``tasks_completed``, ``decisions``, ``tasks_per_robot``,
   ``task_ids_per_robot``, ``distance_travelled`` {robot: m}
+* ``completions`` (derived.completions): ``tasks`` [task, done_t, done_by, base_t, base_by,
+  delay, done_bound, base_bound], ``tasks_completed``, ``tasks_at_base``, ``last_done`` and ``last_at_base`` {task, robot,
+  t}, ``gap``, ``delay_mean``, ``delay_max``, ``per_robot`` {robot: completed, duplicates,
+  at_base, task_ids, duplicate_ids}, ``completions_sum``, ``duplicated_tasks``;
+  ``verdict_mission_time``: the mission time written in the verdict (s, or null)
+* ``drop_causes``: ``links`` [[src, dst, causes or null]], ``types`` {type: causes or null},
+  ``total``; causes = {dropped_loss, dropped_range, dropped_queue} (null: not in the bag)
+* ``pagerank_reference``: ``damping``, ``floor`` ((1-d)/N), ``agents`` (N), ``centralised_final``
+  {agent: last centralised PageRank}, ``sum_final`` (sum of the agents' last own PageRanks)
+* ``task_utility_cap``: ``cap`` (1/m), ``above`` (samples clipped), ``max`` (largest raw value),
+  ``above_by`` {robot: samples clipped}
 * ``links``: per (src, dst) [src, dst, counters, drop_rate, mean_latency, max_latency,
   queue_length]; ``channel_links``: the last LinkStats per (src, dst, topic) as recorded
 * ``state_delivery``: {inside, band, beyond: {offered, delivered, lost, lost_share,
   latency_median, latency_p95, latency_max}} (metrics.state_delivery_by_band)
+* ``seed_metrics``: analysis.seedmetrics.compute (PageRank volatility, convergence, idle
+  clumping, task vs auction time, duplicates) for the many-seed summary
 * ``nearest_neighbour_dt`` (s); ``figures``: {pagerank, task_utility, nearest_neighbour: file or
   null, trust: {agent: file}}
 """
@@ -31,11 +47,11 @@ import logging
 import math
 import os
 
-from analysis import figures, metrics
-from analysis.report import CONFIG_KEYS, render_report
+from analysis import derived, figures, metrics, seedmetrics
+from analysis.report import CONFIG_KEYS, LATE_START, render_report
 
 log = logging.getLogger('rosout')
-SCHEMA = 1
+SCHEMA = 2
 
 
 def _jsonable(x):
@@ -53,16 +69,47 @@ def _jsonable(x):
     return x
 
 
+DAMPING = 0.85       # config/trust.yaml damping, used when /scenario does not carry it
+UTILITY_CAP = 1.0    # 1/m: task_utility.png clips here (see analysis/README.md)
+
+
+def _not_before(run):
+    """Records in a late recorder's first LATE_START seconds may be old news (a latched or
+    re-broadcast status): only bounds. None when the bag started with the clock."""
+    start = run.start_time - run.time_origin
+    if run.time_origin or start <= LATE_START:
+        return None
+    return start + LATE_START
+
+
+def _causes_json(causes):
+    """derived.drop_causes with its (src, dst) keys as lists, for JSON."""
+    return {'links': [[src, dst, c] for (src, dst), c in sorted(
+                causes['links'].items(), key=lambda kv: (metrics.agent_key(kv[0][0]), metrics.agent_key(kv[0][1])))],
+            'types': causes['types'], 'total': causes['total']}
+
+
 def compute(run, dt=1.0):
     """(metrics dict without ``figures``, series) for a RunData. See the module docstring."""
     robot_odom = {r: run.odom[r] for r in run.robots if r in run.odom}
+    scenario = run.scenario or {}
+    damping = _num(scenario.get('damping'), DAMPING)
+    nearest = metrics.nearest_neighbour(robot_odom, dt)
+    base_nearest = derived.base_nearest(robot_odom, run.base_position, dt)
+    if base_nearest:
+        nearest['BASE'] = base_nearest
+    utility, utility_cap = derived.cap_series(
+        {r: run.task_utility[r] for r in metrics.sort_agents(run.task_utility)}, UTILITY_CAP)
     series = {
         'pagerank': {a: run.pagerank[a] for a in metrics.sort_agents(run.pagerank)},
-        'task_utility': {r: run.task_utility[r] for r in metrics.sort_agents(run.task_utility)},
-        'nearest_neighbour': metrics.nearest_neighbour(robot_odom, dt),
+        'pagerank_centralised': derived.centralised_pagerank(run.trust, damping),
+        'task_utility': utility,
+        'task_utility_above': {r: [(t, v) for t, v in pts if v > UTILITY_CAP]
+                               for r, pts in run.task_utility.items()},
+        'nearest_neighbour': nearest,
         'trust': {a: metrics.trust_series(run.trust[a], a) for a in metrics.sort_agents(run.trust)},
     }
-    scenario = run.scenario or {}
+    n_agents = len(set(run.agents) | set(run.pagerank) | set(run.trust))
     config = {'present': run.scenario is not None}
     config.update({k: scenario.get(k) for k in CONFIG_KEYS})
     duration = run.channel_last_time if run.channel_last_time else run.duration
@@ -79,10 +126,24 @@ def compute(run, dt=1.0):
         'packets': {'duration': duration, 'stats_messages': run.channel_messages, 'types': packets},
         'trust_bps_per_agent': packets.get('Trust', {}).get('bps_per_link'),
         'mission': metrics.mission_table(run.taskstatus, run.robots, robot_odom),
+        'completions': derived.completions(run.taskstatus, run.base_in_taskstatus, run.robots,
+                                           not_before=_not_before(run)),
+        'verdict_mission_time': derived.verdict_mission_time(
+            metrics.verdict(run.mission_status)['text']),
         'links': metrics.link_table(run.channel_links),
         'state_delivery': _state_delivery(run, scenario),
+        'drop_causes': _causes_json(derived.drop_causes(run.channel_links)),
+        'faults': derived.fault_spans(run.faults),
+        'time_origin': run.time_origin,
+        'pagerank_reference': {
+            'damping': damping, 'floor': derived.pagerank_floor(n_agents, damping), 'agents': n_agents,
+            'centralised_final': {a: s[-1][1] for a, s in series['pagerank_centralised'].items() if s},
+            'sum_final': sum(s[-1][1] for s in series['pagerank'].values() if s) if series['pagerank'] else None},
+        'task_utility_cap': utility_cap,
         'channel_links': run.channel_links,
         'nearest_neighbour_dt': dt,
+        # what the many-seed summary needs beyond the tables (analysis/seedmetrics.py)
+        'seed_metrics': seedmetrics.compute(run, dt=dt, centralised=series['pagerank_centralised']),
     }
     return m, series
 
@@ -103,7 +164,7 @@ def _state_delivery(run, scenario):
                                           _num(scenario.get('max_dist'), math.inf), fixed=fixed)
 
 
-def draw(series, outdir, config=None):
+def draw(series, outdir, config=None, xlabel=figures.TIME_LABEL, pagerank_floor=None, utility_cap=None):
     """Write the PNGs into ``outdir``. Returns (files, plotted): file names (None when there was
     nothing to draw) and what each figure plotted, {label: (xs, ys)}."""
     config = config or {}
@@ -115,22 +176,25 @@ def draw(series, outdir, config=None):
         except (TypeError, ValueError):
             return None
 
-    jobs = [('pagerank', figures.pagerank_figure, {}),
-            ('task_utility', figures.task_utility_figure, {}),
+    jobs = [('pagerank', figures.pagerank_figure,
+             {'centralised': series.get('pagerank_centralised'), 'floor': pagerank_floor}),
+            ('task_utility', figures.task_utility_figure,
+             {'cap': utility_cap, 'above': series.get('task_utility_above')}),
             ('nearest_neighbour', figures.nearest_neighbour_figure,
              {'min_dist': num(config.get('min_dist')), 'max_dist': num(config.get('max_dist'))})]
     for key, fn, kw in jobs:
         data = {k: v for k, v in series[key].items() if v}
         if data:
             files[key] = key + '.png'
-            plotted[key] = fn(data, os.path.join(outdir, files[key]), **kw)
+            plotted[key] = fn(data, os.path.join(outdir, files[key]), xlabel=xlabel, **kw)
         else:
             files[key], plotted[key] = None, {}
     for agent, tr in series['trust'].items():
         if any(tr.values()):
             fname = 'trust_%s.png' % agent
             files['trust'][agent] = fname
-            plotted['trust'][agent] = figures.trust_figure(agent, tr, os.path.join(outdir, fname))
+            plotted['trust'][agent] = figures.trust_figure(agent, tr, os.path.join(outdir, fname),
+                                                           xlabel=xlabel)
     return files, plotted
 
 
@@ -138,7 +202,11 @@ def analyse_run(run, outdir, dt=1.0):
     """Figures, report.md and metrics.json for a RunData; returns {'metrics', 'series', 'plotted'}."""
     os.makedirs(outdir, exist_ok=True)
     m, series = compute(run, dt)
-    m['figures'], plotted = draw(series, outdir, m['config'])
+    figures.set_fault_marks(m['faults'])   # every time-series figure marks the faults
+    m['figures'], plotted = draw(
+        series, outdir, m['config'],
+        xlabel=figures.TIME_LABEL if not m['time_origin'] else figures.BAG_TIME_LABEL,
+        pagerank_floor=m['pagerank_reference']['floor'], utility_cap=m['task_utility_cap']['cap'])
     m = _jsonable(m)
     with open(os.path.join(outdir, 'metrics.json'), 'w') as f:
         json.dump(m, f, indent=1, allow_nan=False)

@@ -16,3 +16,11 @@ seed: 0              # loss draws; the same seed drops the same packets
 fixed_positions: {}  # agents without odometry other than BASE (which is at /base_position)
 tick: 0.05           # sim s between channel updates (bounded below by the clock step)
 stats_period: 1.0    # sim s between /channel/stats messages
+fault_repeat: 10.0    # sim s: the fault events so far are re-published on /scenario/faults (late recorders)
+# Wire format (issue 14, swarm_main.wire; launch args codec:=, auth:=, keys:=). The faithful
+# default charges each message its ROS serialisation and authenticates nothing.
+codec: ros           # ros | compact (swarm_main.codec: 1-byte agent indexes, quantised fields)
+auth: false          # frames carry a sequence number and a 4-byte HMAC-SHA256 tag (swarm_main.auth)
+keys: ''             # key file (yaml agent -> hex key), set by keys:=; empty = derived from seed
+output: ''           # the run's bag (set by the launch): derived keys go to keys.yaml beside it
+authority: claimed   # claimed | receiver: a received decision's authority is the receiver's own PageRank of its decider

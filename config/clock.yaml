@@ -9,3 +9,4 @@ step: 0.05            # sim s per tick; keep it <= the channel tick (config/chan
 duration: 0.0         # sim s after which the clock ends the scenario; 0 = never (the launch sets it)
 wait_timeout: 240.0   # wall s to wait for every node before starting anyway
 progress_period: 10.0  # wall s between progress lines in the log (sim time, real-time factor, tasks)
+wait_for_registered: []  # nodes that need only be registered with the master (the launch adds /record with a bag)

@@ -3,10 +3,6 @@
 # Rates are in Hz of sim time. Channel budget (Test 2: 1 kbit/s per link, which the state and
 # trust traffic nearly fills on its own): a Task is ~70 B, a Bid ~30 B, a TaskStatus ~52 B.
 
-# --- every task-allocation node: at start-up, wait (wall s) until each subscription whose
-# publisher is part of the scenario is connected, re-subscribing if needed (task_allocation.wiring)
-wiring_timeout: 120.0
-
 # --- biddingstate: one auction round = bidding phase + auction phase (B.2.4). Slow on purpose
 # (thesis 9.3): a Test 2 link queues ~13 s of traffic, and bids must arrive before the auction.
 bid_period: 15.0        # s
@@ -24,16 +20,37 @@ send_jitter: 0.5        # taskfeed, auction, authority: each gap between sends o
 min_distance: 0.1       # m: distance floor of task utility (planning.DEFAULT_MIN_DISTANCE)
 plan_rate: 1.0          # plan, plan_utility, task_utility republished; late market tasks bid on
 max_tasks: 4096         # most tasks an agent keeps from Task / TaskStatus messages
+bid_rule: utility       # utility: U(plan with task) - U(plan without), greedy plan (thesis 7.5, 7.6.1);
+                        # makespan (issue 13): -(own route length with the task inserted at its
+                        # cheapest place), route = nearest neighbour + 2-opt (task_allocation.routing)
+claim_hold: 0.0         # s: 0 = thesis; > 0 (issue 13): a task decided for this robot is executed only
+                        # this long after its decision, so a better competing claim can still arrive
 
 # --- auction (every agent)
 relay_rate: 2.0         # bids relayed per second on out/bid at most
 max_outbox: 50          # bids waiting to be relayed; the oldest goes when full
 service_timeout: 2.0    # wall s to wait for the CostToSell service
+award: per_task         # per_task: every task goes to its best bid (thesis B.2.6); one_per_bidder, self_claim, base_sequential
+                        # (issue 13): per round at most one new task per robot, best bid first
+claim_contact: 0.0      # s: 0 = off (thesis); > 0 (issue 13, adaptive autonomy, award self_claim): a
+                        # robot that has not heard every other robot for this long claims no new task
+reauction: true         # true: re-auction when a bid beats CostToSell (thesis B.2.6); false (issue 13): never
 
 # --- authority (every agent)
 rebroadcast_rate: 0.5   # TaskStatus records re-sent per second on out/taskstatus
 recent_count: 3         # every second re-send: one of the 3 tasks that changed last (0 = off)
 allow_self_refresh: true  # a decider may refresh its own decision (authority.DecisionTable)
+arbitration: authority  # authority: higher PageRank overturns (thesis 7.4); bid (issue 13): one
+                        # total order on every agent, higher bid first (authority.order_key)
+owner_timeout: 90.0     # recovery:=true (issue 12): s without a state of a task's owner before an
+                        # agent releases the owner's unfinished tasks. States go out at 1 Hz, but a
+                        # live robot out of range is silent for long: up to 67 s in no-fault Test 4
+                        # runs (5 seeds; Test 1: 2 s), so 90 s keeps live owners (report_12)
+contact_window: 45.0    # recovery: this agent is in contact if another agent's newest state is at most this
+                        # old (Test 4, no fault: the freshest is 14-31 s old, median 16 s)
+contact_settle: 30.0    # recovery: s of unbroken contact before any release (after a blackout the
+                        # states come back one by one, each ~16 s old on arrival in Test 4)
+liveness_period: 1.0    # recovery: s between liveness checks
 
 # --- execution (robots)
 tolerance: 1.0          # m: a task is completed this close to its position

@@ -2,15 +2,22 @@
   <!-- A whole scenario: N robots and BASE, the acoustic channel, the vehicle simulator, the
        simulated clock and, optionally, a bag of every topic. Ends by itself after `duration`
        sim seconds (the clock exits and is required). -->
-  <arg name="agents" default="3" doc="number of robots (robot1..robotN), BASE comes on top"/>
-  <arg name="channel" default="test2" doc="test1..test4 (config/channels/) or a path to a channel yaml"/>
-  <arg name="speed" default="5" doc="sim-time speed factor, 1 = real time"/>
-  <arg name="seed" default="0" doc="seed of the channel's loss draws"/>
-  <arg name="duration" default="600" doc="sim seconds until the launch ends by itself; 0 = never"/>
-  <arg name="bag" default="" doc="path to record every topic to; empty = no recording"/>
-  <arg name="step" default="0.05" doc="sim seconds per clock tick; the clock ticks speed/step times per wall second"/>
-  <arg name="mission" default="$(find adaptive_autonomy)/config/missions/default.yaml" doc="mission file (task tree), see src/task_allocation/mission.py"/>
-  <arg name="time_limit" default="0" doc="sim seconds after which the mission monitor ends the run, MISSION NOT VERIFIED unless verified; 0 = none"/>
+  <arg name="agents" default="3" doc="number of robots robot1..robotN, a whole number >= 1; BASE comes on top"/>
+  <arg name="channel" default="test2" doc="the acoustic channel: test1..test4 (config/channels/, the thesis's tests) or the path of a channel yaml"/>
+  <arg name="speed" default="5" doc="sim-time speed factor, a number > 0; 1 = real time"/>
+  <arg name="seed" default="0" doc="seed of the channel's loss draws, a whole number >= 0: the same seed drops the same packets"/>
+  <arg name="duration" default="600" doc="sim seconds after which the clock ends the launch by itself; 0 = never"/>
+  <arg name="bag" default="" doc="record every topic to this file (relative to the current directory); empty = nothing is saved"/>
+  <arg name="step" default="0.05" doc="sim seconds per clock tick, a number > 0; the clock ticks speed/step times per wall second"/>
+  <arg name="mission" default="$(find adaptive_autonomy)/config/missions/default.yaml" doc="mission file (a task tree, format in src/task_allocation/mission.py), checked before sim time starts"/>
+  <arg name="time_limit" default="0" doc="sim seconds after which the mission monitor ends the run, MISSION NOT VERIFIED unless verified by then; 0 = no limit"/>
+  <arg name="faults" default="" doc="fault file (YAML, format in src/swarm_main/faults.py: lost robots, blackouts, extra loss), checked at start-up; empty = no faults"/>
+  <arg name="recovery" default="false" doc="owner liveness (true/false): an agent that hears no state of a task's owner for owner_timeout sim s releases its unfinished tasks; false = the thesis's behaviour"/>
+  <arg name="mode" default="faithful" doc="faithful (the thesis), improved (issue 13's preset, config/improved.yaml: bid-ordered arbitration, makespan bids, all tasks released at once, faster rounds, continuous trust) or the path of a yaml in improved.yaml's format (to measure one option alone)"/>
+  <arg name="view" default="false" doc="true: also run the visualizer (RViz markers on /view/markers; open RViz with make view); false: no view"/>
+  <arg name="codec" default="" doc="wire format of the channel: ros (ROS serialisation, the faithful packet sizes) or compact (swarm_main.codec); empty = config/channel.yaml's (ros)"/>
+  <arg name="auth" default="" doc="authenticated frames, true/false: sequence number and 4-byte HMAC tag per frame (swarm_main.auth); empty = config/channel.yaml's (false)"/>
+  <arg name="keys" default="" doc="key file (yaml: agent -> hex key) for auth:=true; empty = keys derived from the seed, written to keys.yaml next to the bag"/>
   <arg name="channel_file" default="$(eval channel if channel.endswith('.yaml') else find('adaptive_autonomy') + '/config/channels/' + channel + '.yaml')"/>
   <arg name="bag_path" value="$(eval bag if bag == '' or bag.startswith('/') else env('PWD') + '/' + bag)"/>
 
@@ -18,11 +25,16 @@
   <param name="/robot_count" value="$(arg agents)"/>
   <rosparam command="load" file="$(find adaptive_autonomy)/config/scenario.yaml"/>
   <rosparam command="load" ns="/scenario/nodes" file="$(find adaptive_autonomy)/config/nodes.yaml"/>
+  <rosparam command="load" ns="/scenario/diagnostics" file="$(find adaptive_autonomy)/config/diagnostics.yaml"/>
   <param name="/scenario/channel" value="$(arg channel)"/>
   <param name="/scenario/seed" value="$(arg seed)"/>
   <param name="/scenario/speed" value="$(arg speed)"/>
   <param name="/scenario/mission" value="$(arg mission)"/>
   <param name="/scenario/time_limit" value="$(arg time_limit)"/>
+  <param name="/scenario/mode" value="$(arg mode)"/>
+  <rosparam if="$(eval mode != 'faithful')" command="load" ns="/scenario/improved" file="$(eval mode if mode.endswith('.yaml') else find('adaptive_autonomy') + '/config/improved.yaml')"/>
+  <param name="/scenario/faults" value="$(eval faults if faults == '' or faults.startswith('/') else env('PWD') + '/' + faults)"/>
+  <param name="/scenario/recovery" value="$(arg recovery)"/>
 
   <node pkg="adaptive_autonomy" type="clock" name="clock" required="true" output="screen">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/clock.yaml"/>
@@ -36,6 +48,10 @@
     <rosparam command="load" file="$(find adaptive_autonomy)/config/channel.yaml"/>
     <rosparam command="load" file="$(arg channel_file)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param if="$(eval codec != '')" name="codec" value="$(arg codec)"/>
+    <param if="$(eval auth != '')" name="auth" value="$(arg auth)"/>
+    <param name="keys" value="$(eval keys if keys == '' or keys.startswith('/') else env('PWD') + '/' + keys)"/>
+    <param name="output" value="$(arg bag_path)"/>
   </node>
 
   <node pkg="adaptive_autonomy" type="vehicle_simulator" name="vehicle_simulator" required="true" output="screen">
@@ -55,6 +71,13 @@
     <arg name="is_base" value="true"/>
   </include>
 
-  <node if="$(eval bag != '')" pkg="rosbag" type="record" name="record"
+  <!-- The live view (issue 15): an observer, not in config/nodes.yaml, so sim time never waits for it. -->
+  <node if="$(arg view)" pkg="adaptive_autonomy" type="visualizer" name="visualizer">
+    <rosparam command="load" file="$(find adaptive_autonomy)/config/visualizer.yaml"/>
+  </node>
+
+  <!-- rosbag record -a, started once every node is ready so that it finds every topic at once
+       (scripts/record_when_ready says why); the clock waits until it records them all. -->
+  <node if="$(eval bag != '')" pkg="adaptive_autonomy" type="record_when_ready" name="record"
         args="-a -O $(arg bag_path)" output="log"/>
 </launch>

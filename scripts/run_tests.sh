@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Every test: unit tests (no master), integration tests through scripts/run_scenario, and every
-# rostest in test/rostest. Exits non-zero if any fails; catkin_make run_tests would not.
+# Every test: the linter (pyflakes3), unit tests (no master), integration tests through
+# scripts/run_scenario, and every rostest in test/rostest. Exits non-zero if any fails; catkin_make run_tests would not.
 # Usage: scripts/run_tests.sh [rostest-name-filter]
 set -u
 repo=$(cd "$(dirname "$0")/.." && pwd)
@@ -18,8 +18,24 @@ suite() {   # name, command...
   if "$@"; then passed=$((passed + 1)); else failed=$((failed + 1)); failures+=("$name"); fi
 }
 
+python_files() {   # every Python file: *.py, and executables whose shebang names python (nodes/, scripts/)
+  find src analysis test scripts nodes bench -type f ! -path '*/__pycache__/*' | sort | while read -r f; do
+    case "$f" in
+      *.py) echo "$f" ;;
+      *) head -n 1 "$f" | grep -q '^#!.*python' && echo "$f" ;;
+    esac
+  done
+}
+
+lint() {   # pyflakes (Debian's pyflakes3): unused imports and names, undefined names
+  local files
+  mapfile -t files < <(python_files)
+  pyflakes3 "${files[@]}"
+}
+
 filter=${1:-}
 if [ -z "$filter" ]; then
+  suite lint lint
   suite unit /usr/bin/python3 -m pytest -q -p no:cacheprovider test/unit --junitxml="$results/unit.xml"
   suite integration /usr/bin/python3 -m pytest -q -p no:cacheprovider test/integration --junitxml="$results/integration.xml"
 fi

@@ -7,6 +7,11 @@ timeout", default 5 s). The dummy agent BASE, the human operator, always receive
 amount so that the operator keeps some authority and an agent with no rewards still has a
 non-empty table (7.3.2). The table is normalised to sum 1 before PageRank.
 
+Option (issue 13, not the thesis): ``contact_fade`` > 0 makes trust continuous in time. While in
+contact (last trust packet at most contact_timeout ago) an agent's trust is the thesis's; after
+that it is multiplied by 1 - (age - contact_timeout) / contact_fade, reaching 0 at age
+contact_timeout + contact_fade, instead of dropping to 0 at once (thesis 9.1's discontinuity).
+
 Boundaries are inclusive: a reward of age exactly `reward_expiration`, and a contact exactly
 `contact_timeout` ago, still count; they lapse at the first instant after.
 """
@@ -28,7 +33,7 @@ class TrustTable:
     """
 
     def __init__(self, self_id, reward_expiration=30.0, contact_timeout=5.0, base_id='BASE',
-                 base_trust=1.0):
+                 base_trust=1.0, contact_fade=0.0):
         if not isinstance(self_id, str) or not self_id:
             raise ValueError("self_id must be a non-empty string, got %r" % (self_id,))
         if not isinstance(base_id, str) or not base_id:
@@ -39,6 +44,7 @@ class TrustTable:
         self.contact_timeout = check('contact_timeout', contact_timeout, float, low=0.0,
                                      allow_inf=True)
         self.base_id = base_id
+        self.contact_fade = check('contact_fade', contact_fade, float, low=0.0)
         self.base_trust = check('base_trust', base_trust, float, low=0.0)
         self._rewards = collections.defaultdict(collections.deque)  # agent -> deque[(t, value)]
         self._last_contact = {}                                      # agent -> t
@@ -69,6 +75,19 @@ class TrustTable:
         last = self._last_contact.get(agent)
         return last is not None and float(now) - last <= self.contact_timeout
 
+    def contact_weight(self, agent, now):
+        """Factor of an agent's trust at `now`: 1 in contact, 0 without contact; with contact_fade
+        > 0 it falls linearly from 1 to 0 over contact_fade s after the timeout."""
+        last = self._last_contact.get(agent)
+        if last is None:
+            return 0.0
+        late = float(now) - last - self.contact_timeout
+        if late <= 0.0:
+            return 1.0
+        if self.contact_fade <= 0.0:
+            return 0.0
+        return max(0.0, 1.0 - late / self.contact_fade)
+
     def raw(self, now):
         """{agent: un-normalised trust} at `now`: unexpired rewards of contacted agents, plus
         base_trust for BASE. Zero entries are left out. Expired rewards are discarded."""
@@ -82,8 +101,9 @@ class TrustTable:
             if not rewards:
                 del self._rewards[agent]
                 continue
-            if self.in_contact(agent, now):
-                totals[agent] = sum(v for t, v in rewards if now - t <= self.reward_expiration)
+            weight = self.contact_weight(agent, now)
+            if weight > 0.0:
+                totals[agent] = weight * sum(v for t, v in rewards if now - t <= self.reward_expiration)
         if self.self_id != self.base_id and self.base_trust > 0.0:
             totals[self.base_id] = totals.get(self.base_id, 0.0) + self.base_trust
         return {agent: v for agent, v in totals.items() if v > 0.0}

@@ -21,7 +21,8 @@ intentional bottleneck as in the thesis:
   full queue is dropped (drop-tail), so a saturated link keeps a bounded delay.
 * Every drop is counted by cause: ``dropped_loss`` (the random loss draw), ``dropped_range``
   (at or beyond ``max_dist``, or no position known), ``dropped_queue`` (offered to a full
-  queue); ``dropped_msgs`` is their sum.
+  queue), ``dropped_fault`` (the link was blocked by a fault, see ``Channel.blocked``);
+  ``dropped_msgs`` is their sum.
 * Loss draws come from one seeded generator per link, so the n-th message on a link meets the
   same draw in every run with the same seed, whatever the interleaving with other links.
 
@@ -94,6 +95,10 @@ class TopicStats(object):
     """Counters for one (link, topic); latency is arrival - send time of delivered messages."""
     __slots__ = ('offered_msgs', 'offered_bytes', 'delivered_msgs', 'delivered_bytes',
                  'dropped_msgs', 'dropped_bytes', 'dropped_loss', 'dropped_range', 'dropped_queue',
+                 'dropped_fault',
+                 # issue 14 (swarm_main.wire): frames a receiver rejects on arrival
+                 'dropped_bad_tag', 'dropped_unknown_sender', 'dropped_replay',
+                 'dropped_sender_mismatch', 'dropped_undecodable',
                  'queued', 'latency_sum', 'latency_max')
 
     def __init__(self):
@@ -103,7 +108,9 @@ class TopicStats(object):
         self.latency_max = 0.0
 
     def drop(self, nbytes, cause):
-        """Count one dropped message; cause is 'loss', 'range' or 'queue'."""
+        """Count one dropped message; cause is 'loss', 'range', 'queue' or 'fault', or a
+        receiver's rejection (Channel.accept): 'bad_tag', 'unknown_sender', 'replay',
+        'sender_mismatch', 'undecodable'."""
         self.dropped_msgs += 1
         self.dropped_bytes += nbytes
         name = 'dropped_' + cause
@@ -128,9 +135,19 @@ class Channel(object):
     """FIFO links between agents. Call send() when a message is offered and advance(now) often;
     advance returns the deliveries due by `now`, in arrival order."""
 
-    def __init__(self, agents, model, distance, seed=0, sound_speed=SOUND_SPEED, max_queue=0):
+    def __init__(self, agents, model, distance, seed=0, sound_speed=SOUND_SPEED, max_queue=0,
+                 blocked=None, extra_loss=None, accept=None):
         """agents: names; model: LinkModel; distance(a, b) -> metres, called at transmit start;
-        max_queue: waiting messages per link, 0 = unbounded."""
+        max_queue: waiting messages per link, 0 = unbounded; blocked(src, dst, t) -> bool, a
+        fault (blackout, lost vehicle): a message offered, starting or arriving while its link
+        is blocked is dropped with cause 'fault'. None = nothing is ever blocked.
+        extra_loss(src, dst, t) -> probability, a fault's extra loss at transmit start, drawn
+        with the message's own loss draw (so the draws stay aligned): counted 'fault'."""
+        self.blocked = blocked
+        self.extra_loss = extra_loss
+        # accept(delivery) -> '' or a drop cause: the receiver's check of a frame on arrival
+        # (issue 14's authentication and decoding); it may replace delivery.payload.
+        self.accept = accept
         self.max_queue = check('max_queue', max_queue, int, low=0)
         if len(set(agents)) != len(agents):
             raise ParamError("parameter agents: invalid value %r (duplicate names)" % (agents,))
@@ -170,6 +187,9 @@ class Channel(object):
             s = self._stats(src, d, topic)
             s.offered_msgs += 1
             s.offered_bytes += nbytes
+            if self.blocked is not None and self.blocked(src, d, now):
+                s.drop(nbytes, 'fault')
+                continue
             if self.max_queue and len(link.queue) >= self.max_queue:
                 s.drop(nbytes, 'queue')
                 continue
@@ -201,14 +221,22 @@ class Channel(object):
             bps = self.model.bps(dist) if math.isfinite(dist) else 0.0
             # The draw is taken for every message, so the sequence per link stays aligned.
             draw = link.rng.random()
+            if self.blocked is not None and self.blocked(src, dst, start):
+                s.drop(nbytes, 'fault')
+                continue
             if bps <= 0.0:
                 s.drop(nbytes, 'range')
                 continue
             tx = 0.0 if math.isinf(bps) else nbytes * 8.0 / bps
             link.busy_until = start + tx
-            if draw < self.model.loss(dist):
+            loss = self.model.loss(dist)
+            if draw < loss:
                 link.current = None
                 s.drop(nbytes, 'loss')
+                continue
+            if self.extra_loss is not None and draw < loss + (1.0 - loss) * self.extra_loss(src, dst, start):
+                link.current = None
+                s.drop(nbytes, 'fault')
                 continue
             arrival = start + tx + dist / self.sound_speed
             self._seq += 1
@@ -243,7 +271,14 @@ class Channel(object):
             if seq in self._cancelled:
                 self._cancelled.discard(seq)
                 continue
+            if self.blocked is not None and self.blocked(d.src, d.dst, d.arrival):
+                self._stats(d.src, d.dst, d.topic).drop(d.nbytes, 'fault')
+                continue
             s = self._stats(d.src, d.dst, d.topic)
+            cause = self.accept(d) if self.accept is not None else ''
+            if cause:
+                s.drop(d.nbytes, cause)
+                continue
             s.delivered_msgs += 1
             s.delivered_bytes += d.nbytes
             latency = d.arrival - d.sent

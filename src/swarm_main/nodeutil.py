@@ -1,48 +1,50 @@
-"""Small ROS helpers shared by the thin node wrappers in nodes/."""
-import sys
-
-import rospy
-
-from swarm_main.params import ParamError
-
-
-def param(name, default=None, **kw):
-    """Read and check a private (~) parameter; see swarm_main.params.check for keywords."""
-    from swarm_main import params
-    if default is None:
-        return params.get(rospy.get_param, '~' + name, **kw)
-    return params.get(rospy.get_param, '~' + name, default, **kw)
-
-
-def run_node(name, build):
-    """Init node `name`, call `build()` (which reads params and wires topics), then spin.
-
-    A ParamError stops the node with its one-line message and exit status 2, so that a launch
-    with `required="true"` ends loudly instead of running with a bad value.
-    """
-    rospy.init_node(name)
-    try:
-        build()
-    except ParamError as err:
-        rospy.logfatal("%s: %s", rospy.get_name(), err)
-        sys.stderr.write("%s: %s\n" % (rospy.get_name(), err))
-        sys.exit(2)
-    # Tells the clock this node is wired up, so sim time starts only when everyone listens.
-    rospy.set_param('/scenario/ready' + rospy.get_name(), True)
-    rospy.spin()
+"""Helpers shared by the node classes (no ROS: they work through a runtime.NodeContext)."""
 
 
 class DropCounter(object):
     """Counts dropped untrusted messages per reason and warns, throttled, naming the reason."""
 
-    def __init__(self):
+    def __init__(self, ctx):
+        self.ctx = ctx
         self.counts = {}
 
     def drop(self, reason):
         self.counts[reason] = self.counts.get(reason, 0) + 1
-        rospy.logwarn_throttle(5.0, "%s: dropped bad message (%s); %d dropped so far"
-                               % (rospy.get_name(), reason, sum(self.counts.values())))
+        self.ctx.logwarn_throttle(5.0, "%s: dropped bad message (%s); %d dropped so far"
+                                  % (self.ctx.full_name, reason, self.total))
 
     @property
     def total(self):
         return sum(self.counts.values())
+
+
+def agent_set(ctx):
+    """(base, robots, every agent as a set) of the scenario (swarm_main.agents)."""
+    from swarm_main.agents import agent_names
+    base, robots = agent_names(ctx.raw_param)
+    return base, robots, set([base] + robots)
+
+
+def scenario_nodes(ctx):
+    """/scenario/nodes (config/nodes.yaml): {'robot': [...], 'base': [...], 'global': [...]}.
+    A node marks a subscription required only if the node that publishes it is listed here, so
+    a rostest that runs part of a scenario does not wait for publishers it does not start."""
+    nodes = ctx.raw_param('/scenario/nodes')
+    if not isinstance(nodes, dict) or not all(isinstance(nodes.get(k, []), list) for k in ('robot', 'base', 'global')):
+        from swarm_main.params import ParamError
+        raise ParamError('parameter /scenario/nodes: invalid value %r' % (nodes,))
+    return {k: list(nodes.get(k, [])) for k in ('robot', 'base', 'global')}
+
+
+def receive_task(tasking, drops, msg):
+    """A Task message into ``tasking`` (bidding, auction, execution); a bad one is counted."""
+    from swarm_main.convert import task_args
+    try:
+        tasking.on_task(*task_args(msg))
+    except (ValueError, TypeError, AttributeError) as err:
+        drops.drop('task: %s' % err)
+
+
+def jitter_key(ctx, agent, node):
+    """The seed key of a node's send jitter (task_allocation.jitter): '<seed>/<agent>/<node>'."""
+    return '%s/%s/%s' % (ctx.raw_param('/scenario/seed'), agent, node)

@@ -1,7 +1,7 @@
 """Start-up parameter checks shared by every node.
 
 A bad value must stop the node with one line naming the parameter and the value. `ParamError`
-carries that line; `nodeutil.run_node` prints it and exits non-zero. The checks take a plain
+carries that line; `swarm_main.ros_runtime.main` prints it and exits non-zero. The checks take a plain
 getter so they are testable without ROS.
 """
 import math

@@ -18,6 +18,12 @@ adds what the authority node needs around it:
   ``released`` record from the decision's owner, not older than the decision, removes the
   decision. A decision older than the latest release of its task is stale and ignored; a newer
   one is accepted as the first decision of a new market round.
+* **Release of a lost owner's tasks (option, issue 12 ``recovery``).** With ``orphan_release``
+  an agent may release a task of another owner that it believes lost (task_allocation.liveness):
+  a ``released`` record whose sender is not the owner. It passes the authority check when it is
+  not older than the decision and its sender decided that decision, or outranks the decision's
+  authority, or the decision was made by the lost owner itself (whose authority cannot be beaten
+  while it is silent). Without the option such a record is dropped (status.check_status).
 * **Round-robin re-broadcast.** ``next_rebroadcast`` gives one record per call, so that knowledge
   spreads multi-hop over the lossy channel at a bounded rate (the node calls it on a slow
   timer). The full cycle goes through what this agent knows in ascending task order: a
@@ -53,11 +59,13 @@ class Arbiter:
     them grow without bound); ``receive`` raises ValueError(TOO_MANY_TASKS) beyond it.
     """
 
-    def __init__(self, self_id, allow_self_refresh=True, max_tasks=4096, recent_count=0):
+    def __init__(self, self_id, allow_self_refresh=True, max_tasks=4096, recent_count=0, rule='authority',
+                 orphan_release=False):
         self.self_id = self_id
+        self.orphan_release = orphan_release
         self.max_tasks = max_tasks
         self.recent_count = recent_count
-        self.table = DecisionTable(self_id, allow_self_refresh=allow_self_refresh)
+        self.table = DecisionTable(self_id, allow_self_refresh=allow_self_refresh, rule=rule)
         self._completions = {}     # task -> {robot: StatusRecord}, in order of arrival
         self._first = {}           # task -> StatusRecord of the first completion
         self._released = {}        # task -> StatusRecord of the latest release
@@ -84,6 +92,18 @@ class Arbiter:
         if self.table.owner(task) != self.self_id:
             return NOTHING
         return self.receive(StatusRecord(task, RELEASED, self.self_id, self.self_id, 0.0, 0.0, float(now)))
+
+    def release_lost(self, owner, authority, now):
+        """Release every unfinished task of ``owner`` (believed lost) on this agent's authority
+        (orphan_release only); the Outcome holds the releases that passed the check."""
+        if not self.orphan_release or owner == self.self_id:
+            return NOTHING
+        changes = []
+        for task in self.table.tasks_of(owner):
+            outcome = self.receive(StatusRecord(task, RELEASED, self.self_id, owner, float(authority), 0.0,
+                                                float(now)))
+            changes.extend(outcome.changes)
+        return Outcome(tuple(changes), ())
 
     def receive(self, record):
         """Take in one record (already validated with status.check_status) -> Outcome."""
@@ -137,6 +157,12 @@ class Arbiter:
         old = self.table.decision(task)
         if old is not None and (old.owner != record.owner or old.stamp > record.stamp):
             return NOTHING
+        if record.sender != record.owner:
+            if not self.orphan_release:
+                return NOTHING
+            if old is not None and not (record.sender == old.decider or record.authority > old.authority
+                                        or old.decider == old.owner):
+                return NOTHING
         self.table.decisions.pop(task, None)
         self._released[task] = record
         return Outcome((record,), ())

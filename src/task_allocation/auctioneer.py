@@ -14,6 +14,21 @@ the accepted TaskStatus records of the agent's own authority check):
   and got a bid in this round goes to its highest bid (``AuctionBook.winner``: ties go to the
   bidder whose name sorts first). Each winner becomes a suggestion for the authority check.
   Tasks that are assigned or completed as far as this agent knows are not decided again.
+  Option ``award='one_per_bidder'`` (issue 13, not the thesis): a round gives each bidder at
+  most one new task, the best remaining bid first (``auction.sequential_auction``), so bids that
+  assumed the same route are not all won at once; the other tasks wait for the next round.
+  Option ``award='self_claim'`` (issue 13, CBBA-like): an agent's auction claims at most one task
+  per round, and only for its own robot: the task with the robot's highest bid among those where
+  that bid is the best this agent knows. BASE, which does not bid, claims nothing. Claims of two
+  robots on one task meet in the authority check, whose total order (arbitration: bid) keeps the
+  better bid; the loser bids again next round.
+  Option ``award='base_sequential'`` (issue 13): only BASE's auction decides, as one_per_bidder
+  (a sequential single-item auction at one auctioneer); the robots' auctions only relay bids
+  and check re-auctions. One decider: no two decisions compete unless a task was released.
+* **Adaptive autonomy (option ``claim_contact`` > 0, issue 13, thesis 9.4).** With self_claim, a
+  robot that has not heard every other robot (a trust packet) within the last ``claim_contact`` s
+  is on its own: it finishes the tasks it has but claims no new ones (``decide(round, now)``
+  returns nothing), because a claim nobody can hear is how two robots end up doing one task.
 * ``reauction_query(bid)``: True when a received bid from another robot is for a task this
   agent owns and is higher than any bid already checked for that (round, task); the node then
   asks its CostToSell service and releases the task if ``auction.should_reauction`` says so
@@ -21,14 +36,25 @@ the accepted TaskStatus records of the agent's own authority check):
 """
 from collections import deque
 
-from task_allocation.auction import AuctionBook
+from task_allocation.auction import AuctionBook, sequential_auction
 from task_allocation.status import apply_to_tasking
 from task_allocation.messages import BoundedTasking
 
 
+AWARDS = ('per_task', 'one_per_bidder', 'self_claim', 'base_sequential')
+
+
 class Auctioneer:
-    def __init__(self, self_id, max_outbox=50, max_tasks=4096):
+    def __init__(self, self_id, max_outbox=50, max_tasks=4096, award='per_task', base='BASE',
+                 claim_contact=0.0, peers=()):
+        if award not in AWARDS:
+            raise ValueError('award must be one of %s, got %r' % (', '.join(AWARDS), award))
         self.self_id = self_id
+        self.award = award
+        self.base = base
+        self.claim_contact = float(claim_contact)
+        self.peers = sorted(p for p in peers if p != self_id)
+        self._heard = {}               # peer -> last time a trust packet of it arrived
         self.max_outbox = max_outbox
         self.book = AuctionBook()
         self.tasking = BoundedTasking(max_tasks)
@@ -56,7 +82,14 @@ class Auctioneer:
                 return bid
         return None
 
-    def decide(self, round_number):
+    def heard(self, agent, now):
+        """A trust packet of `agent` arrived at `now` (contact, for claim_contact)."""
+        self._heard[agent] = max(float(now), self._heard.get(agent, float(now)))
+
+    def in_contact_with_all(self, now):
+        return all(now - self._heard.get(p, -float('inf')) <= self.claim_contact for p in self.peers)
+
+    def decide(self, round_number, now=None):
         """{task: winning Bid} for the tasks on this agent's market with bids in this round.
         Also forgets bids of rounds before the previous one (bounded memory)."""
         self.book.forget_before(round_number - 1)
@@ -66,6 +99,20 @@ class Auctioneer:
             winner = self.book.winner(task, round_number)
             if winner is not None:
                 out[task] = winner
+        if self.award == 'self_claim':
+            if self.claim_contact > 0.0 and now is not None and not self.in_contact_with_all(now):
+                return {}
+            own = [(b.value, -task) for task, b in out.items() if b.bidder == self.self_id]
+            if not own:
+                return {}
+            task = -max(own)[1]         # highest own bid; equal bids: the lower task id
+            return {task: out[task]}
+        if self.award == 'base_sequential' and self.self_id != self.base:
+            return {}
+        if self.award in ('one_per_bidder', 'base_sequential') and out:
+            bids = {(b.bidder, task): b for task in out for b in self.book.bids(task, round_number)}
+            chosen = sequential_auction({key: b.value for key, b in bids.items()})
+            out = {task: bids[(bidder, task)] for task, bidder in sorted(chosen.items())}
         return out
 
     def reauction_query(self, bid):

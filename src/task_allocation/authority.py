@@ -24,6 +24,15 @@ and neither is a change of decider that keeps the owner (the agents agree).
 
 Completion is final: after `complete(task, by)` no suggestion changes the task's decision.
 
+Option ``rule='bid'`` (not the thesis; issue 13, config/mission.yaml ``arbitration: bid``): every
+table applies the same total order to competing decisions, ``order_key``: the higher bid first,
+then the higher authority (only where bids are equal), then the owner, the decider and the stamp
+(lower first), so two distinct decisions never tie. A suggestion replaces the standing decision
+only if it ranks above it, self-refresh included (a refresh that may rank lower would make a
+table's content depend on arrival order). So each table holds the best decision it has seen since
+the task's last release, and copies converge on the best bidder wherever they meet. A Conflict's
+winner_bid is then never below its loser_bid.
+
 Suggestions are untrusted: `check_suggestion` gives (ok, reason) with fixed reasons, and
 `propose` raises ValueError(reason) for one that fails it.
 """
@@ -68,6 +77,14 @@ def _finite(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
+RULES = ('authority', 'bid')
+
+
+def order_key(decision):
+    """Total order of rule 'bid': the smaller key is the better decision (see the docstring)."""
+    return (-decision.bid, -decision.authority, decision.owner, decision.decider, decision.stamp)
+
+
 def check_suggestion(owner, decider, authority, bid, stamp):
     """(ok, reason) for a suggestion's fields; reason is '' when ok."""
     if not isinstance(owner, str) or not owner:
@@ -90,9 +107,12 @@ class DecisionTable:
     conflicts (list of Conflict, in order).
     """
 
-    def __init__(self, self_id, allow_self_refresh=True):
+    def __init__(self, self_id, allow_self_refresh=True, rule='authority'):
+        if rule not in RULES:
+            raise ValueError('rule must be one of %s, got %r' % (', '.join(RULES), rule))
         self.self_id = self_id
         self.allow_self_refresh = allow_self_refresh
+        self.rule = rule
         self.decisions = {}
         self.completed = {}
         self.conflicts = []
@@ -109,12 +129,17 @@ class DecisionTable:
         if old is None:
             self.decisions[task] = new
             return True, None
-        self_refresh = self.allow_self_refresh and decider == old.decider
-        if self_refresh:
-            if now < old.stamp:
+        if self.rule == 'bid':
+            self_refresh = decider == old.decider
+            if not order_key(new) < order_key(old):
                 return False, None
-        elif not authority > old.authority:
-            return False, None
+        else:
+            self_refresh = self.allow_self_refresh and decider == old.decider
+            if self_refresh:
+                if now < old.stamp:
+                    return False, None
+            elif not authority > old.authority:
+                return False, None
         self.decisions[task] = new
         if self_refresh or owner == old.owner:
             return True, None

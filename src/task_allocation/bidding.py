@@ -17,16 +17,37 @@ answers the questions the bidding node asks:
   challenge bid for it, in the next call to ``bids``, even though the task is not on the market
   (``auction.ChallengeTracker``). The challenge is used up whether or not the bid is positive.
 * ``cost_to_sell(task, position)``: the CostToSell service, U(plan) - U(plan without the task).
+
+Option ``bid_rule='makespan'`` (issue 13, not the thesis; task_allocation.routing): the plan is
+the robot's shortest-found route through its tasks, a bid is -(route length with the task
+inserted at its cheapest place), every such bid is placed (they are all negative), and
+CostToSell is -(route length of all its tasks).
+
+Option ``claim_hold`` > 0 (issue 13): a task newly decided for this robot enters its execution
+plan only ``claim_hold`` s after the decision's stamp, so that a better competing claim still on
+its way over a slow link can take it before this robot drives there (fewer duplicate
+completions). Bids and CostToSell still count the task.
 """
-from task_allocation import planning
+import math
+
+from task_allocation import planning, routing
 from task_allocation.auction import ChallengeTracker
 from task_allocation.status import apply_to_tasking
 from task_allocation.messages import BoundedTasking
 
 
+BID_RULES = ('utility', 'makespan')
+
+
 class Bidder:
-    def __init__(self, self_id, min_distance=planning.DEFAULT_MIN_DISTANCE, max_tasks=4096):
+    def __init__(self, self_id, min_distance=planning.DEFAULT_MIN_DISTANCE, max_tasks=4096, bid_rule='utility',
+                 claim_hold=0.0):
+        if bid_rule not in BID_RULES:
+            raise ValueError('bid_rule must be one of %s, got %r' % (', '.join(BID_RULES), bid_rule))
         self.self_id = self_id
+        self.bid_rule = bid_rule
+        self.claim_hold = float(claim_hold)
+        self._claimed = {}          # own task -> stamp of the decision that made it ours
         self.min_distance = min_distance
         self.tasking = BoundedTasking(max_tasks)
         self.challenges = ChallengeTracker()
@@ -38,6 +59,10 @@ class Bidder:
     def on_status(self, record):
         """An accepted TaskStatus record of this agent's authority check."""
         apply_to_tasking(self.tasking, record)
+        if self.tasking.owner(record.task) == self.self_id and not self.tasking.is_completed(record.task):
+            self._claimed.setdefault(record.task, record.stamp)
+        else:
+            self._claimed.pop(record.task, None)
         if self.tasking.is_completed(record.task) or self.tasking.owner(record.task) == self.self_id:
             self.challenges.forget(record.task)
 
@@ -51,9 +76,22 @@ class Bidder:
     def allocated(self):
         return self.tasking.assigned_to(self.self_id)
 
-    def plan(self, position):
-        """(order, plan utility, {task: utility}) of this robot's assigned tasks."""
-        return planning.greedy_plan(position, self.allocated(), self.min_distance)
+    def plan(self, position, now=None):
+        """(order, plan utility, {task: utility}) of this robot's assigned tasks (with claim_hold
+        and `now`: those decided at least claim_hold s ago)."""
+        tasks = self.allocated()
+        if self.claim_hold > 0.0 and now is not None:
+            tasks = {t: d for t, d in tasks.items() if now - self._claimed.get(t, -math.inf) >= self.claim_hold}
+        if self.bid_rule == 'makespan':
+            return routing.route_plan(position, tasks, self.min_distance)
+        return planning.greedy_plan(position, tasks, self.min_distance)
+
+    def _value(self, position, allocated, task):
+        """(bid value, place it?) for `task` = (id, (position, value))."""
+        if self.bid_rule == 'makespan':
+            return routing.insertion_bid(position, allocated, task), True
+        value = planning.bid_value(position, allocated, task, self.min_distance)
+        return value, value > 0
 
     def bids(self, round_number, position):
         """[(task, value)] to place now in `round_number`: market tasks not bid on yet in this
@@ -67,8 +105,8 @@ class Bidder:
             if task in self._bid_this_round:
                 continue
             self._bid_this_round.add(task)
-            value = planning.bid_value(position, allocated, (task, data), self.min_distance)
-            if value > 0:
+            value, place = self._value(position, allocated, (task, data))
+            if place:
                 out.append((task, value))
         for task in self.challenges.pending():
             if self.tasking.is_completed(task) or self.tasking.owner(task) == self.self_id:
@@ -79,10 +117,12 @@ class Bidder:
                 continue        # not known well enough yet; the challenge waits
             self.challenges.should_challenge(task)
             self._bid_this_round.add(task)
-            value = planning.bid_value(position, allocated, (task, data), self.min_distance)
-            if value > 0:
+            value, place = self._value(position, allocated, (task, data))
+            if place:
                 out.append((task, value))
         return out
 
     def cost_to_sell(self, task, position):
+        if self.bid_rule == 'makespan':
+            return routing.makespan_cost_to_sell(position, self.allocated(), task)
         return planning.cost_to_sell(position, self.allocated(), task, self.min_distance)

@@ -1,37 +1,11 @@
-"""Received ROS messages -> the core's plain records, by duck typing (no ROS import here).
+"""``BoundedTasking``: a ``tasking.Tasking`` that holds at most ``max_tasks`` tasks, so Task
+messages from other agents cannot grow an agent's memory without bound (no ROS here).
 
-Each function reads the attributes of a Task, TaskStatus or Bid message (``stamp`` needs only a
-``to_sec()``), so the nodes share one conversion and unit tests can pass simple stand-ins. They
-do not validate: a record still goes through the core's check (tasking.check_task_message via
-Tasking.on_task, status.check_status, auction.check_bid). A field of the wrong shape raises
-ValueError, TypeError or AttributeError; nodes drop such a message and count it.
-
-``BoundedTasking`` is a ``tasking.Tasking`` that holds at most ``max_tasks`` tasks, so Task
-messages from other agents cannot grow an agent's memory without bound.
+The message <-> record conversions that used to live here are in ``swarm_main.convert``.
 """
-from task_allocation.auction import Bid
-from task_allocation.status import StatusRecord
 from task_allocation.tasking import Tasking
 
 TOO_MANY_TASKS = 'too many tasks'
-
-
-def task_args(msg):
-    """Task.msg -> the positional arguments of Tasking.on_task."""
-    p = msg.position
-    return (int(msg.id), int(msg.parent), [int(c) for c in msg.children], float(msg.weight),
-            bool(msg.metatask), (float(p.x), float(p.y), float(p.z)), msg.stamp.to_sec())
-
-
-def status_record(msg):
-    """TaskStatus.msg -> status.StatusRecord."""
-    return StatusRecord(int(msg.id), str(msg.status), str(msg.sender), str(msg.owner),
-                        float(msg.authority), float(msg.bid), msg.stamp.to_sec())
-
-
-def bid_record(msg):
-    """Bid.msg -> auction.Bid."""
-    return Bid(int(msg.id), str(msg.sender), float(msg.bid), int(msg.auction), msg.stamp.to_sec())
 
 
 class BoundedTasking(Tasking):

@@ -14,6 +14,11 @@ is credited in the per-robot counts (so those counts may sum to more than `done`
 The operator may add a branch while the mission runs (7.6): `add_branch` grows the tree, so the
 total grows and a verified mission stops being verified until the new tasks are reported too.
 
+Lost work (issue 12): the scenario's observer may pass in, with `note_done(task, robot)`, what a
+robot that a fault made lost really completed (its own execution's report, not over the channel).
+`lost_work()` lists the tasks such a robot completed whose report from it never reached BASE;
+`summary` names them on a line of their own. Nothing here depends on it otherwise.
+
 `summary(now)` is a multi-line text whose last line, `verdict(now)`, starts with
 "MISSION VERIFIED" or "MISSION NOT VERIFIED" (what analysis.metrics.verdict reads).
 """
@@ -27,6 +32,7 @@ class MissionMonitor:
         self.start_time = float(start_time)
         self._first = {}       # task -> (robot, arrival time) of its first completion report
         self._robots = {}      # task -> [robots in order of their first report]
+        self._done = {}        # robot -> set of tasks it completed (note_done, ground truth)
 
     def on_completed(self, task, robot, now):
         """Record a completion report. Returns True if it was new for this (task, robot).
@@ -44,6 +50,19 @@ class MissionMonitor:
         robots.append(robot)
         self._first.setdefault(task, (robot, float(now)))
         return True
+
+    def note_done(self, task, robot):
+        """Ground truth: `robot` completed `task` (whether or not BASE ever hears of it)."""
+        self._done.setdefault(robot, set()).add(task)
+
+    def lost_work(self):
+        """{robot: [tasks]} noted done by the robot whose report from it never reached BASE."""
+        out = {}
+        for robot, tasks in sorted(self._done.items()):
+            lost = sorted(t for t in tasks if robot not in self._robots.get(t, []))
+            if lost:
+                out[robot] = lost
+        return out
 
     def add_branch(self, entries):
         """Grow the tree (TaskTree.add_branch); returns the ids to publish as Task messages."""
@@ -96,5 +115,8 @@ class MissionMonitor:
         lines.append('Unfinished tasks: ' + (', '.join(map(str, unfinished)) if unfinished else 'none'))
         for task, robots in self.duplicates().items():
             lines.append('Task %d completed by more than one robot: %s' % (task, ', '.join(robots)))
+        for robot, tasks in self.lost_work().items():
+            lines.append('Lost work: %s completed %s but BASE never heard it from %s (robot lost)'
+                         % (robot, ', '.join(map(str, tasks)), robot))
         lines.append(self.verdict(now))
         return '\n'.join(lines)

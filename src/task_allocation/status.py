@@ -54,10 +54,12 @@ def _finite(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
-def check_status(record, known_agents):
+def check_status(record, known_agents, orphan_release=False):
     """(ok, reason) for a received StatusRecord; reason is '' when ok.
 
     ``known_agents``: the agent names of the scenario; sender and owner must be among them.
+    ``orphan_release`` (issue 12 recovery): a release may come from another agent than the owner
+    (the release of a lost owner's task, arbitration.Arbiter).
     """
     if record.status not in STATUSES:
         return False, BAD_STATUS
@@ -74,7 +76,7 @@ def check_status(record, known_agents):
         return False, BAD_BID
     if not _finite(record.stamp):
         return False, BAD_STAMP
-    if record.status == RELEASED and record.sender != record.owner:
+    if record.status == RELEASED and record.sender != record.owner and not orphan_release:
         return False, RELEASE_NOT_BY_OWNER
     return True, ''
 

@@ -31,3 +31,12 @@ def test_small_mission_report(tmp_path):
     assert 'MISSION VERIFIED' in report
     assert metrics['config']['channel'] == 'test1'
     assert sum(len(v) for v in metrics['mission']['task_ids_per_robot'].values()) >= 4
+    # The recorder was subscribed to every topic before sim time started (swarm_main.ros_runtime
+    # wait_for_nodes, scripts/record_when_ready): the first releases and states are in the bag.
+    import rosbag
+    with rosbag.Bag(str(out / 'run.bag')) as bag:
+        first = {}
+        for topic, _, t in bag.read_messages(topics=['/BASE/task', '/robot1/state', '/BASE/TrustTable']):
+            first.setdefault(topic, t.to_sec())
+    assert set(first) == {'/BASE/task', '/robot1/state', '/BASE/TrustTable'}, first
+    assert max(first.values()) < 5.0, first   # a late recorder started 7-90 s in

@@ -17,7 +17,7 @@ from std_msgs.msg import String
 from adaptive_autonomy.msg import Conflict, TaskStatus
 from swarm_main.agents import agent_names
 from task_allocation.mission import load_mission
-from task_allocation.wiring import Wiring
+from swarm_main.ros_runtime import Wiring
 
 
 class MissionTest(unittest.TestCase):
@@ -45,6 +45,18 @@ class MissionTest(unittest.TestCase):
                 with lock:
                     at_base.add(msg.id)
 
+        def on_out(msg, agent):
+            # The authority checks re-broadcast what they know (first completions included) on
+            # out/taskstatus over and over, so a completion made before this test's
+            # subscriptions connected (sim time may start first) is still seen. What BASE
+            # re-broadcasts as completed has reached BASE: BASE completes nothing itself.
+            if msg.status != 'completed' or msg.owner not in robots or msg.sender != msg.owner:
+                return
+            with lock:
+                completed_by.setdefault(msg.id, set()).add(msg.owner)
+                if agent == base:
+                    at_base.add(msg.id)
+
         def on_conflict(msg):
             with lock:
                 conflicts.setdefault(msg.task, []).append(msg)
@@ -54,12 +66,13 @@ class MissionTest(unittest.TestCase):
                 verdict['text'], verdict['sim'] = msg.data, rospy.get_time()
                 done.set()
 
-        # Subscriptions that are sure to connect (task_allocation.wiring: rospy may miss one when
+        # Subscriptions that are sure to connect (swarm_main.ros_runtime.Wiring: rospy may miss one when
         # some 45 processes start at once).
         wiring = Wiring()
         for a in [base] + robots:
             wiring.subscribe('/%s/taskstatus' % a, TaskStatus, on_status, a, queue_size=200)
             wiring.subscribe('/%s/conflict' % a, Conflict, on_conflict, queue_size=200)
+            wiring.subscribe('/%s/out/taskstatus' % a, TaskStatus, on_out, a, queue_size=200)
         wiring.subscribe('/%s/in/taskstatus' % base, TaskStatus, on_base_in, queue_size=500)
         wiring.subscribe('/%s/mission_status' % base, String, on_verdict)
         self.assertEqual(wiring.wait(timeout=240.0), [])

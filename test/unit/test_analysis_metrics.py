@@ -209,22 +209,192 @@ def _relay(t, agent, d, sender, stamp, id_=None):
 
 
 def test_state_delivery_by_band():
+    # r2 moves to 15 m at t = 10; a state sent at exactly 10 still sees the old pose (5 m).
     odom = {'r1': [(0.0, 0, 0, 0)], 'r2': [(0.0, 5, 0, 0), (10.0, 15, 0, 0)]}
     relays = [
         _relay(1.0, 'r1', 'out', 'r1', 1.0),     # r1-r2 5 m inside; r1-BASE 0 m inside
         _relay(1.05, 'r2', 'in', 'r1', 1.0),
         _relay(1.0, 'BASE', 'in', 'r1', 1.0),
+        _relay(10.0, 'r1', 'out', 'r1', 10.0),   # pose before 10: 5 m, inside; r2 got it
+        _relay(10.0, 'r2', 'in', 'r1', 10.0),
+        _relay(10.0, 'BASE', 'in', 'r1', 10.0),
         _relay(11.0, 'r1', 'out', 'r1', 11.0),   # r1-r2 15 m in the band: lost; BASE gets it
         _relay(11.1, 'BASE', 'in', 'r1', 11.0),
         _relay(12.0, 'r2', 'out', 'r2', 12.0),   # r2-r1 15 m: arrives 2 s late; r2-BASE 15 m: lost
         _relay(14.0, 'r1', 'in', 'r2', 12.0),
         _relay(0.5, 'r2', 'in', 'r1', 11.0),     # a receipt before the send matches nothing
+        _relay(14.5, 'r1', 'out', 'r1', 14.5),   # in the last second of the recording: left out
     ]
     got = metrics.state_delivery_by_band(relays, odom, ['BASE', 'r1', 'r2'], 7.0, 20.0,
                                          fixed={'BASE': (0, 0, 0)})
-    assert got['inside'] == {'offered': 3, 'delivered': 3, 'lost': 0, 'lost_share': 0.0,
-                             'latency_median': pytest.approx(0.05), 'latency_p95': pytest.approx(0.1),
+    assert got['inside'] == {'offered': 5, 'delivered': 5, 'lost': 0, 'lost_share': 0.0,
+                             'latency_median': pytest.approx(0.0), 'latency_p95': pytest.approx(0.1),
                              'latency_max': pytest.approx(0.1)}
     assert (got['band']['offered'], got['band']['delivered'], got['band']['lost']) == (3, 1, 2)
     assert got['band']['latency_max'] == pytest.approx(2.0)
     assert got['beyond']['offered'] == 0 and got['beyond']['lost_share'] is None
+
+
+# ---------------------------------------------------------------------------- analysis.derived
+# (completions at BASE, drops by cause, PageRank reference, utility cap, report text helpers)
+
+from analysis import derived  # noqa: E402
+from analysis import report  # noqa: E402
+
+
+def _s(t, task, status, owner, sender=None):
+    return {'t': t, 'task': task, 'status': status, 'owner': owner, 'sender': sender or owner}
+
+
+def test_completions_anywhere_vs_at_base_duplicates_and_gap():
+    anywhere = [_s(2.0, 5, 'completed', 'r2'), _s(2.5, 5, 'completed', 'r2', 'BASE'),   # one completion, two copies
+                _s(3.0, 5, 'completed', 'r3'),                                         # r3 did task 5 too
+                _s(4.0, 6, 'completed', 'r3'), _s(1.0, 6, 'assigned', 'r1'),
+                _s(6.0, 7, 'completed', '', 'r1')]                                      # owner empty: sender
+    at_base = [_s(4.0, 5, 'completed', 'r2'), _s(4.5, 5, 'completed', 'r2'),
+               _s(5.0, 6, 'completed', 'r3'), _s(5.5, 7, 'completed', 'r9'),           # unknown robot: dropped
+               _s(9.0, 7, 'completed', 'r1'), _s(3.0, 6, 'assigned', 'r3')]
+    got = derived.completions(anywhere, at_base, ['r1', 'r2', 'r3'])
+    exact = {'done_bound': False, 'base_bound': False}
+    assert got['tasks'] == [
+        dict(exact, task=5, done_t=2.0, done_by='r2', base_t=4.0, base_by='r2', delay=2.0),
+        dict(exact, task=6, done_t=4.0, done_by='r3', base_t=5.0, base_by='r3', delay=1.0),
+        dict(exact, task=7, done_t=6.0, done_by='r1', base_t=9.0, base_by='r1', delay=3.0)]
+    assert (got['tasks_completed'], got['tasks_at_base']) == (3, 3)
+    assert got['last_done'] == {'task': 7, 'robot': 'r1', 't': 6.0}
+    assert got['last_at_base'] == {'task': 7, 'robot': 'r1', 't': 9.0}
+    assert (got['gap'], got['delay_mean'], got['delay_max']) == (3.0, 2.0, 3.0)
+    # r3 completed 5 and 6; 5 was also r2's. Only r3's completion of 6 reached BASE.
+    assert got['per_robot'] == {
+        'r1': {'completed': 1, 'duplicates': 0, 'at_base': 1, 'task_ids': [7], 'duplicate_ids': []},
+        'r2': {'completed': 1, 'duplicates': 1, 'at_base': 1, 'task_ids': [5], 'duplicate_ids': [5]},
+        'r3': {'completed': 2, 'duplicates': 1, 'at_base': 1, 'task_ids': [5, 6], 'duplicate_ids': [5]}}
+    assert (got['completions_sum'], got['duplicated_tasks']) == (4, [5])
+
+
+def test_completions_that_never_reached_base_and_none_at_all():
+    got = derived.completions([_s(1.0, 3, 'completed', 'r1')], [], ['r1', 'r2'])
+    assert got['tasks'] == [{'task': 3, 'done_t': 1.0, 'done_by': 'r1', 'base_t': None, 'base_by': None,
+                             'delay': None, 'done_bound': False, 'base_bound': False}]
+    assert (got['last_at_base'], got['gap'], got['delay_mean'], got['tasks_at_base']) == (None, None, None, 0)
+    assert got['per_robot']['r2'] == {'completed': 0, 'duplicates': 0, 'at_base': 0, 'task_ids': [],
+                                      'duplicate_ids': []}
+    empty = derived.completions([], [], [])
+    assert (empty['last_done'], empty['tasks_completed'], empty['completions_sum']) == (None, 0, 0)
+
+
+def test_mission_time_read_from_the_verdict():
+    assert derived.verdict_mission_time('MISSION VERIFIED: 24 tasks, mission time 697.0 s') == 697.0
+    assert derived.verdict_mission_time('MISSION NOT VERIFIED: 3 of 4 tasks after 600.0 s') is None
+    assert derived.verdict_mission_time(None) is None
+
+
+def _ln(src, dst, topic, dropped, loss, rng, queue):
+    return {'src': src, 'dst': dst, 'topic': topic, 'dropped_msgs': dropped,
+            'dropped_loss': loss, 'dropped_range': rng, 'dropped_queue': queue}
+
+
+def test_drops_by_cause_per_link_and_type():
+    links = [_ln('a', 'b', 'TrustTable', 3, 1, 2, 0), _ln('a', 'b', 'bid', 4, 0, 1, 3),
+             _ln('b', 'a', 'out/TrustTable', 1, 1, 0, 0)]
+    got = derived.drop_causes(links)
+    assert got['links'] == {('a', 'b'): {'dropped_loss': 1, 'dropped_range': 3, 'dropped_queue': 3},
+                            ('b', 'a'): {'dropped_loss': 1, 'dropped_range': 0, 'dropped_queue': 0}}
+    assert got['types'] == {'Trust': {'dropped_loss': 2, 'dropped_range': 2, 'dropped_queue': 0},
+                            'Bidd': {'dropped_loss': 0, 'dropped_range': 1, 'dropped_queue': 3}}
+    assert got['total'] == {'dropped_loss': 2, 'dropped_range': 3, 'dropped_queue': 3}
+
+
+def test_drop_causes_unknown_in_old_bags_or_when_they_do_not_add_up():
+    old = _ln('a', 'b', 'state', 2, None, None, None)            # LinkStats before the fields
+    unfilled = _ln('b', 'a', 'state', 2, 0, 0, 0)                  # fields there, never filled
+    good = _ln('a', 'b', 'bid', 1, 0, 0, 1)
+    got = derived.drop_causes([old, unfilled, good])
+    assert got['links'] == {('a', 'b'): None, ('b', 'a'): None}    # a link is unknown if any topic is
+    assert got['types'] == {'State': None, 'Bidd': {'dropped_loss': 0, 'dropped_range': 0, 'dropped_queue': 1}}
+    assert got['total'] is None and derived.drop_causes([])['total'] is None
+
+
+def test_fault_and_rejected_frame_drops_join_the_causes_only_when_present():
+    ln = _ln('a', 'b', 'state', 5, 1, 0, 0)
+    ln.update(dropped_fault=2, dropped_bad_tag=1, dropped_replay=1)
+    got = derived.drop_causes([ln])
+    assert got['total'] == {'dropped_loss': 1, 'dropped_range': 0, 'dropped_queue': 0,
+                            'dropped_fault': 2, 'dropped_bad_tag': 1, 'dropped_replay': 1}
+    ln['dropped_replay'] = 0     # no longer adds up to dropped_msgs: unknown
+    assert derived.drop_causes([ln])['total'] is None
+
+
+def test_centralised_pagerank_from_the_latest_table_of_every_agent():
+    d = 0.85
+    # Until c has published a table there is no reference. Then a <-> b trust each other and c
+    # trusts nobody (dangling: spreads its rank over all three): PR(c) = (1-d)/N + d PR(c)/N,
+    # so PR(c) = (1-d)/(3-d), and a, b share the rest.
+    trust = {'a': [(1.0, {'b': 1.0})], 'b': [(1.0, {'a': 1.0}), (3.0, {'a': 0.5, 'c': 0.5})],
+             'c': [(2.0, {})]}
+    got = derived.centralised_pagerank(trust, d)
+    assert [t for t, _ in got['a']] == [2.0, 3.0]
+    pc = (1 - d) / (3 - d)
+    assert got['c'][0] == (2.0, pytest.approx(pc))
+    assert got['a'][0][1] == pytest.approx((1 - pc) / 2) and got['b'][0][1] == pytest.approx((1 - pc) / 2)
+    for i in range(2):
+        assert sum(got[x][i][1] for x in 'abc') == pytest.approx(1.0)
+    # At 3 s b gives half to c: c gains, and c is no longer at the bare dangling value.
+    assert got['c'][1][1] > pc
+    assert derived.pagerank_floor(4, 0.85) == pytest.approx(0.0375)
+    assert derived.pagerank_floor(0) is None
+
+
+def test_task_utility_capped_and_counted():
+    clipped, stats = derived.cap_series({'r1': [(0.0, 0.5), (1.0, 2.8), (2.0, 1.0)], 'r2': [(0.5, 0.25)]}, 1.0)
+    assert clipped == {'r1': [(0.0, 0.5), (1.0, 1.0), (2.0, 1.0)], 'r2': [(0.5, 0.25)]}
+    assert stats == {'cap': 1.0, 'above': 1, 'max': 2.8, 'above_by': {'r1': 1}}   # 1.0 itself is not above
+    assert derived.cap_series({}, 1.0)[1] == {'cap': 1.0, 'above': 0, 'max': None, 'above_by': {}}
+
+
+def test_base_distance_to_its_nearest_robot():
+    odom = {'r1': [(0.0, 3.0, 4.0, 0.0), (2.0, 6.0, 8.0, 0.0)], 'r2': [(1.0, 0.0, 0.0, 12.0)]}
+    base = [(0.0, 0.0, 0.0, 0.0)]
+    assert derived.base_nearest(odom, base, 1.0) == [(0.0, 5.0), (1.0, 5.0), (2.0, 10.0)]
+    assert derived.base_nearest(odom, [], 1.0) == [] and derived.base_nearest({}, base) == []
+
+
+def test_report_title_and_thesis_test_names():
+    m = {'bag': 'run', 'robots': ['robot1', 'robot2'],
+         'config': {'present': True, 'channel': 'test2', 'agents': 3, 'seed': 0}}
+    assert report.title(m) == 'Thesis Test 2: 3 AUVs + BASE, channel test2, seed 0'
+    m['config'].update(channel='/x/config/channels/test4.yaml', agents=['BASE', 'robot1', 'robot2'])
+    assert report.title(m) == 'Thesis Test 4: 2 AUVs + BASE, channel /x/config/channels/test4.yaml, seed 0'
+    m['config']['channel'] = 'mine.yaml'
+    assert report.title(m).startswith('Run `run`: 2 AUVs') and report.thesis_test(m['config']) is None
+    assert report.title({'bag': 'b', 'config': {'present': False}}).startswith('Run `b` (no /scenario')
+
+
+def test_completions_before_a_late_recorder_are_bounds():
+    # The bag starts at 10 s: the records in its first second may be old news (re-broadcasts).
+    anywhere = [_s(10.5, 1, 'completed', 'r1'), _s(20.0, 2, 'completed', 'r1')]
+    at_base = [_s(10.5, 1, 'completed', 'r1'), _s(25.0, 2, 'completed', 'r1')]
+    got = derived.completions(anywhere, at_base, ['r1'], not_before=11.0)
+    assert [(t['task'], t['done_bound'], t['base_bound'], t['delay']) for t in got['tasks']] == \
+        [(1, True, True, 0.0), (2, False, False, 5.0)]
+    assert (got['delay_mean'], got['delay_max']) == (5.0, 5.0)     # task 1's 0 s is no delay
+    m = {'robots': ['r1'], 'start_time': 10.0, 'time_origin': 0.0,
+         'mission': {'distance_travelled': {'r1': 1.0}}, 'completions': got}
+    text = '\n'.join(report.completion_lines(m))
+    assert '| 1 | r1 | ≤ 10.5 | r1 | ≤ 10.5 | — |' in text and '| 2 | r1 | 20 | r1 | 25 | 5 |' in text
+    only_done = dict(got['tasks'][0], base_bound=False, base_t=12.0, delay=1.5)
+    assert report.delay_cell(only_done) == '≥ 1.5'
+
+
+def test_a_receipt_counts_for_the_latest_offer_of_a_state_relayed_twice():
+    # r1 relays r3's state at t=1 while r2 is 15 m away (lost) and again at t=3 when r2 is at 5 m
+    # (delivered at once): the band offer is the lost one, not the inside one.
+    odom = {'r1': [(0.0, 0, 0, 0)], 'r2': [(0.0, 15, 0, 0), (2.0, 5, 0, 0)]}
+    relays = [_relay(1.0, 'r1', 'out', 'r1', 0.5, id_='r3'),
+              _relay(3.0, 'r1', 'out', 'r1', 0.5, id_='r3'),
+              _relay(3.05, 'r2', 'in', 'r1', 0.5, id_='r3'),
+              _relay(9.0, 'r2', 'out', 'r2', 9.0)]      # marks the end of the recording
+    got = metrics.state_delivery_by_band(relays, odom, ['r1', 'r2'], 7.0, 20.0)
+    assert (got['inside']['offered'], got['inside']['lost']) == (1, 0)
+    assert got['inside']['latency_max'] == pytest.approx(0.05)
+    assert (got['band']['offered'], got['band']['lost']) == (1, 1)

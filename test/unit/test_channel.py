@@ -239,3 +239,16 @@ def test_coming_inside_min_dist_cuts_a_slow_transmission_short():
     s = ch.stats[('a', 'b', 'state')]
     assert (s.delivered_msgs, s.dropped_msgs) == (5, 0)
     assert ch.next_event() is None
+
+
+def test_a_blocked_link_drops_what_is_offered_started_or_arriving_during_the_fault():
+    dark = {'from': 10.0, 'to': 20.0}
+    blocked = lambda src, dst, t: (src, dst) == ('a', 'b') and dark['from'] <= t < dark['to']
+    ch = Channel(['a', 'b', 'c'], LinkModel(0, 100, 1000), fixed_distance(0.0), blocked=blocked)
+    ch.send('a', 'state', 'before', 125, now=9.5)   # 1 s of airtime: arrives at 10.5, in the blackout
+    ch.send('a', 'state', 'during', 125, now=12.0)  # offered in the blackout
+    ch.send('a', 'state', 'after', 125, now=20.0)
+    got = [(d.dst, d.payload) for d in ch.advance(30.0)]
+    assert got == [('c', 'before'), ('c', 'during'), ('b', 'after'), ('c', 'after')]
+    s = ch.stats[('a', 'b', 'state')]
+    assert (s.dropped_fault, s.dropped_msgs, s.delivered_msgs) == (2, 2, 1)

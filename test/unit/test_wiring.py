@@ -1,8 +1,8 @@
-"""task_allocation.wiring with a stand-in for rospy: a subscription that never connects is made
+"""swarm_main.ros_runtime.Wiring with a stand-in for rospy: a subscription that never connects is made
 again until it does; one that is not required is not waited for."""
 import pytest
 
-from task_allocation import wiring
+from swarm_main import ros_runtime as wiring
 
 
 class FakeSubscriber:
@@ -68,3 +68,25 @@ def test_gives_up_loudly_after_the_timeout():
     w.subscribe('pageranks', object, print)
     assert w.wait(timeout=0.05, retry=1.0, poll=0.001) == ['/robot1/pageranks']
     assert FakeRospy.logged[-1][0] == 'err' and 'pageranks' in FakeRospy.logged[-1][1]
+
+
+class FakeAnyMsg:
+    def __init__(self, type_name, buff):
+        self._connection_header = {'type': type_name}
+        self._buff = buff
+
+
+def test_raw_subscription_checks_the_type_and_reports_the_size():
+    import io
+    from adaptive_autonomy.msg import StateRelay
+    got = []
+    raw = wiring._Raw(StateRelay, lambda msg, n: got.append((msg, n)))
+    msg = StateRelay(sender='robot1', id='robot1', battery=90, task=3)
+    buf = io.BytesIO()
+    msg.serialize(buf)
+    raw(FakeAnyMsg('adaptive_autonomy/StateRelay', buf.getvalue()))
+    assert got[-1][0] == msg and got[-1][1] == len(buf.getvalue())
+    raw(FakeAnyMsg('std_msgs/String', buf.getvalue()))                 # another type
+    assert got[-1][0] is None and 'std_msgs/String' in got[-1][1]
+    raw(FakeAnyMsg('adaptive_autonomy/StateRelay', b'\x05\x00'))         # cut short
+    assert got[-1][0] is None

@@ -1,0 +1,100 @@
+"""The table of issue 13: each option and the `mode:=improved` preset against the faithful mode.
+
+    python3 -m analysis.improved_table results/improved      # -> markdown on stdout
+
+Reads DIR/<config>/<test>/seed<N>/metrics.json (as ``scripts/improved_table`` writes them with the
+batch runner) and gives per config and test: seeds, share verified, mission time (the verdict's;
+median and 95 % percentile-bootstrap CI, analysis.stats) and its ratio to REFERENCE, conflicts
+and wrong winners (thesis 8.4 counting, analysis.metrics.conflict_table: median and the largest
+seed), duplicate completions (tasks completed by 2+ robots, median and largest) and bytes offered
+to the channel per task completed (median).
+"""
+import glob
+import json
+import os
+import re
+import sys
+
+from analysis import stats
+
+REFERENCE = 133.4   # s: centralised min-makespan plan of the default mission (issue 13, CP-SAT)
+CONFIGS = ('faithful', 'arbitration', 'trust', 'battery', 'release', 'autonomy', 'reauction', 'improved', 'improved_autonomy',
+           'faithful_recovery', 'improved_recovery', 'lowbatt_faithful', 'lowbatt_battery')
+
+
+def _seed_metrics(folder):
+    out = []
+    for path in sorted(glob.glob(os.path.join(folder, 'seed*', 'metrics.json')),
+                       key=lambda p: int(re.findall(r'seed(\d+)', p)[-1])):
+        with open(path) as f:
+            out.append(json.load(f))
+    return out
+
+
+def row(metrics):
+    """The table's numbers for one config and test (a list of metrics.json dicts)."""
+    verified = [m for m in metrics if (m.get('verdict') or {}).get('verified') is True]
+    times = [m.get('verdict_mission_time') for m in verified]
+    conflicts = [(m.get('conflicts') or {}).get('count') for m in metrics]
+    wrong = [(m.get('conflicts') or {}).get('wrong_winners') for m in metrics]
+    dups = [len((m.get('completions') or {}).get('duplicated_tasks') or []) for m in metrics]
+    per_task = []
+    for m in metrics:
+        types = ((m.get('packets') or {}).get('types') or {}).values()
+        done = (m.get('mission') or {}).get('tasks_completed')
+        if done:
+            per_task.append(sum(t.get('offered_bytes', 0) for t in types) / float(done))
+    ci = stats.bootstrap_ci(times)
+    med = stats.median(times) if times else None
+    return {'seeds': len(metrics), 'verified': len(verified) / float(len(metrics)) if metrics else None,
+            'time_median': med, 'time_ci': list(ci) if ci else None,
+            'ratio': med / REFERENCE if med is not None else None,
+            'conflicts_median': stats.median(conflicts) if conflicts else None,
+            'wrong_total': sum(w or 0 for w in wrong), 'wrong_max': max((w or 0 for w in wrong), default=None),
+            'dup_median': stats.median(dups) if dups else None, 'dup_max': max(dups, default=None),
+            'bytes_per_task': stats.median(per_task) if per_task else None}
+
+
+def table(root):
+    """{config: {test: row}} for every config folder present under root."""
+    out = {}
+    for config in sorted(os.listdir(root), key=lambda c: (CONFIGS.index(c) if c in CONFIGS else 99, c)):
+        folder = os.path.join(root, config)
+        if not os.path.isdir(folder):
+            continue
+        for test in sorted(os.listdir(folder)):
+            metrics = _seed_metrics(os.path.join(folder, test))
+            if metrics:
+                out.setdefault(config, {})[test] = row(metrics)
+    return out
+
+
+def _f(v, fmt='%.1f'):
+    return '-' if v is None else fmt % v
+
+
+def markdown(data):
+    lines = ['| config | test | seeds | verified | mission time median [95 %% CI] (s) | / %.1f s | conflicts (median) | '
+             'wrong winners (sum / max per seed) | duplicates (median / max) | bytes per task (median) |' % REFERENCE,
+             '|---|---|---|---|---|---|---|---|---|---|']
+    for config, tests in data.items():
+        for test, r in sorted(tests.items()):
+            ci = '[%s, %s]' % (_f(r['time_ci'][0]), _f(r['time_ci'][1])) if r['time_ci'] else ''
+            lines.append('| %s | %s | %d | %s | %s %s | %s | %s | %d / %s | %s / %s | %s |' % (
+                config, test, r['seeds'], _f(r['verified'], '%.2f'), _f(r['time_median']), ci,
+                _f(r['ratio'], '%.2f'), _f(r['conflicts_median']), r['wrong_total'], _f(r['wrong_max'], '%d'),
+                _f(r['dup_median']), _f(r['dup_max'], '%d'), _f(r['bytes_per_task'], '%.0f')))
+    return '\n'.join(lines) + '\n'
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 1 or not os.path.isdir(argv[0]):
+        sys.stderr.write('usage: python3 -m analysis.improved_table RESULTS_DIR\n')
+        return 2
+    sys.stdout.write(markdown(table(argv[0])))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,2 @@
+# issue 13, option 2 alone (mode:=config/options/arbitration.yaml): bid-ordered arbitration.
+arbitration: bid

@@ -1,0 +1,5 @@
+import sys
+
+from swarm_main.batch.cli import main
+
+sys.exit(main())

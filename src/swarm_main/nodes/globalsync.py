@@ -1,0 +1,276 @@
+"""globalsync (thesis 7.1, B.1.2): the acoustic channel between agents.
+
+Relays every agent's out/<topic> to every other agent's in/<topic> through the FIFO link model
+of swarm_main.channel: bit rate and loss fall with the distance between the two agents.
+
+Subscribes: /<agent>/out/<topic> for each agent and each ~topics entry (raw: a message of the
+  wrong type or that does not deserialise is dropped and counted), /<robot>/odom
+Publishes:  /<agent>/in/<topic>, /channel/stats (adaptive_autonomy/ChannelStats)
+Parameters (config/channel.yaml, overlaid by config/channels/<test>.yaml):
+  /agents or /robot_count: the agents (swarm_main.agents)
+  ~topics (dict topic -> message type), ~min_dist, ~max_dist, ~max_bps (float or inf),
+  ~max_loss (0..1), ~seed (int), ~max_queue (messages waiting per link, 0 = unbounded),
+  ~fixed_positions (dict agent -> [x, y, z] for agents without odometry), /base_position
+  ([x, y, z], unless BASE is in ~fixed_positions), ~tick (float, sim s between channel
+  updates), ~stats_period (float, sim s), ~fault_repeat (float, sim s),
+  /scenario/faults (path of a fault file, swarm_main.faults; empty or unset = none)
+Faults: a lost robot's links and blacked-out links carry nothing and a fault's extra loss drops
+  messages, all counted as dropped_fault; each start and end of a fault is published on
+  /scenario/faults (adaptive_autonomy/FaultEvent, latched), and every ~fault_repeat sim s all
+  that happened so far again, so that a recorder that started late still has them.
+Wire format (issue 14, swarm_main.wire): ~codec (ros | compact), ~auth (bool), ~keys (key file
+  path; empty = keys derived from ~seed and written to keys.yaml next to ~output, the bag),
+  ~authority (claimed | receiver: a delivered decision's authority is the receiver's own
+  PageRank of its decider, from /<agent>/pageranks). With codec ros and auth false nothing
+  changes; otherwise the channel charges the frame's bytes and each receiver decodes and
+  checks it on arrival, rejections counted by cause (bad_tag, unknown_sender, replay,
+  sender_mismatch, undecodable). Intruder and selfish-agent fault kinds (swarm_main.adversary)
+  are played here; their counts go to /channel/adversary (std_msgs/String, YAML, latched).
+"""
+import copy
+import functools
+import importlib
+import math
+import os
+
+import yaml
+from nav_msgs.msg import Odometry
+from std_msgs.msg import String
+
+from adaptive_autonomy.msg import ChannelStats, FaultEvent, IdValArray, LinkStats
+from swarm_main import adversary as adv
+from swarm_main import auth as authmod
+from swarm_main import faults as faultmodel
+from swarm_main.agents import check_known
+from swarm_main.channel import Channel, LinkModel
+from swarm_main.convert import point, stamp
+from swarm_main.nodeutil import agent_set, scenario_nodes
+from swarm_main.params import ParamError, parse_limit
+from swarm_main.runtime import EMPTY_MAPPING
+from swarm_main.codec import Rejected
+from swarm_main.wire import CODECS, Wire
+
+# The node that publishes out/<topic> in each agent (config/nodes.yaml): the channel waits at
+# start-up for the subscriptions whose publisher the scenario runs.
+PUBLISHER_OF = {'state': 'statemessagemanagement', 'statestamp': 'statemessagemanagement',
+                'TrustTable': 'trusttimespagerank', 'bid': 'auction', 'taskstatus': 'authority',
+                'task': 'taskfeed'}
+
+
+def message_class(type_name):
+    """'package/Type' -> the genpy message class, or None."""
+    try:
+        package, name = type_name.split('/')
+        return getattr(importlib.import_module(package + '.msg'), name)
+    except (ValueError, AttributeError, ImportError):
+        return None
+
+
+class GlobalSync(object):
+    def __init__(self, ctx):
+        self.ctx = ctx
+        base, robots, _ = agent_set(ctx)
+        agents = [base] + robots
+        model = LinkModel(parse_limit('~min_dist', ctx.raw_param('~min_dist')),
+                          parse_limit('~max_dist', ctx.raw_param('~max_dist')),
+                          parse_limit('~max_bps', ctx.raw_param('~max_bps')),
+                          ctx.param('~max_loss', low=0.0, high=1.0))
+        # rosparam load skips an empty mapping, so the yaml's {} arrives as no parameter at all.
+        fixed = ctx.raw_param('~fixed_positions', EMPTY_MAPPING)
+        if not isinstance(fixed, dict):
+            raise ParamError('parameter ~fixed_positions: invalid value %r (expected a mapping)' % (fixed,))
+        fixed = dict(fixed)
+        check_known('~fixed_positions', fixed, agents)
+        if base not in fixed:
+            fixed[base] = ctx.raw_param('/base_position')
+        self.positions = {a: tuple(float(v) for v in p) for a, p in fixed.items()}
+        self.topics = ctx.raw_param('~topics')
+        if not isinstance(self.topics, dict):
+            raise ParamError('parameter ~topics: invalid value %r (expected a mapping)' % (self.topics,))
+        self.classes = {}
+        for topic, type_name in sorted(self.topics.items()):
+            cls = message_class(type_name)
+            if cls is None:
+                raise ParamError("parameter ~topics: unknown message type %r for %s" % (type_name, topic))
+            self.classes[topic] = cls
+        self.faults = faultmodel.from_params(ctx, agents)
+        self.wire = self.make_wire(ctx, agents)
+        self.adv = adv.Adversaries(self.faults, self.wire, agents)
+        self.positions.update(self.adv.positions())
+        self.authority_mode = ctx.param('~authority', kind=str)
+        if self.authority_mode not in ('claimed', 'receiver'):
+            raise ParamError('parameter ~authority: invalid value %r (valid: claimed, receiver)' % self.authority_mode)
+        self.views = {}   # agent -> {agent: PageRank} as that agent computes it (~authority receiver)
+        checked = self.wire.framed or self.adv or self.authority_mode == 'receiver'
+        self.channel = Channel(self.adv.channel_agents(), model, self.distance, seed=ctx.param('~seed', kind=int),
+                               max_queue=ctx.param('~max_queue', kind=int, low=0),
+                               blocked=self.faults.link_blocked if self.faults else None,
+                               extra_loss=self.extra_loss if self.faults.of_kind('loss') else None,
+                               accept=self.accept if checked else None)
+        self.fault_events = self.faults.events()
+        self.fault_sent = 0   # fault_events[:fault_sent] are published
+        self.fault_pub = ctx.publisher('/scenario/faults', FaultEvent, queue_size=20, latch=True)
+        if self.faults:
+            ctx.timer(ctx.param('~fault_repeat', low=0.0, low_open=True), self.on_fault_repeat)
+        else:
+            ctx.param('~fault_repeat', low=0.0, low_open=True)
+        self.malformed = 0
+        self.pubs = {(a, t): ctx.publisher('/%s/in/%s' % (a, t), cls, queue_size=100)
+                     for a in agents for t, cls in self.classes.items()}
+        self.stats_pub = ctx.publisher('/channel/stats', ChannelStats, queue_size=10)
+        nodes = scenario_nodes(ctx)
+        for a in agents:
+            kind = nodes['base'] if a == base else nodes['robot']
+            for t, cls in self.classes.items():
+                ctx.subscribe_raw('/%s/out/%s' % (a, t), cls, functools.partial(self.on_out, a, t),
+                                  queue_size=100, required=PUBLISHER_OF.get(t) in kind)
+        for r in robots:
+            if r not in fixed:
+                ctx.subscribe('/%s/odom' % r, Odometry, functools.partial(self.on_odom, r), queue_size=1,
+                              required='vehicle_simulator' in nodes['global'])
+        if self.authority_mode == 'receiver':
+            for a in agents:
+                ctx.subscribe('/%s/pageranks' % a, IdValArray, functools.partial(self.on_pageranks, a),
+                              queue_size=1, required=False)
+        self.adv_pub = ctx.publisher('/channel/adversary', String, queue_size=1, latch=True) if self.adv else None
+        ctx.timer(ctx.param('~tick', low=0.0, low_open=True), self.on_tick)
+        ctx.timer(ctx.param('~stats_period', low=0.0, low_open=True), self.on_stats)
+
+    def make_wire(self, ctx, agents):
+        codec = ctx.param('~codec', kind=str)
+        if codec not in CODECS:
+            raise ParamError('parameter ~codec: invalid value %r (valid: %s)' % (codec, ', '.join(CODECS)))
+        use_auth = ctx.param('~auth', kind=bool)
+        key_file = ctx.param('~keys', kind=str)
+        output = ctx.param('~output', kind=str)
+        keys = None
+        if use_auth and key_file:
+            try:
+                keys = authmod.load_keys(key_file, agents)
+            except (OSError, ValueError) as err:
+                raise ParamError('parameter ~keys: %s' % err)
+            ctx.loginfo('globalsync: frame keys from %s', key_file)
+        elif use_auth:
+            seed = ctx.param('~seed', kind=int)
+            keys = authmod.derive_keys(seed, agents)
+            if output:
+                path = os.path.join(os.path.dirname(os.path.abspath(output)), 'keys.yaml')
+                authmod.write_keys(path, keys)
+                ctx.loginfo('globalsync: no key file (keys:=); frame keys derived from seed %d, written to %s',
+                            seed, path)
+            else:
+                ctx.loginfo('globalsync: no key file (keys:=); frame keys derived from seed %d (no bag, so '
+                            'not written: swarm_main.auth.derive_keys(%d, roster) gives them)', seed, seed)
+        if codec != 'ros' or use_auth:
+            ctx.loginfo('globalsync: wire format codec %s, auth %s', codec, 'on' if use_auth else 'off')
+        return Wire(agents, self.classes, codec, use_auth, keys)
+
+    def on_pageranks(self, agent, msg):
+        self.views[agent] = {e.id: float(e.value) for e in msg.data}
+
+    def accept(self, d):
+        """The receiver's side of a delivery (Channel.accept): '' and d.payload = the message it
+        accepts, or the drop cause."""
+        if d.dst == adv.INTRUDER:
+            self.adv.capture(d.topic, d.payload, d.arrival)
+            return ''
+        try:
+            msg = self.wire.receive(d.dst, d.topic, d.payload, d.arrival)
+        except Rejected as err:
+            return err.reason
+        if d.topic == 'taskstatus' and self.authority_mode == 'receiver' and msg.status == 'assigned':
+            own = self.views.get(d.dst, {}).get(msg.sender)
+            msg = copy.deepcopy(msg)
+            msg.authority = own if own is not None and math.isfinite(own) and own >= 0.0 else 0.0
+        if self.adv:
+            self.adv.observe(d.dst, d.topic, msg)
+            if d.src == adv.INTRUDER:
+                self.adv.note_accepted(d.topic, d.payload)
+        d.payload = msg
+        return ''
+
+    def distance(self, a, b):
+        pa, pb = self.positions.get(a), self.positions.get(b)
+        if pa is None or pb is None:
+            return math.inf   # no odometry yet: out of contact
+        return math.sqrt(sum((x - y) ** 2 for x, y in zip(pa, pb)))
+
+    def on_odom(self, robot, msg):
+        self.positions[robot] = point(msg.pose.pose.position)
+
+    def on_out(self, src, topic, msg, nbytes):
+        if msg is None:   # untrusted input: count, warn, never crash
+            self.malformed += 1
+            self.ctx.logwarn_throttle(5.0, 'globalsync: dropped malformed message on /%s/out/%s (%s); %d so far'
+                                      % (src, topic, nbytes, self.malformed))
+            return
+        now = self.ctx.now()
+        if self.adv:
+            msg = self.adv.outgoing(src, topic, msg, now)
+            if msg is None:
+                return
+        try:
+            payload, nbytes = self.wire.send(topic, msg, src, nbytes)
+        except Rejected as err:
+            self.malformed += 1
+            self.ctx.logwarn_throttle(5.0, 'globalsync: dropped unencodable message on /%s/out/%s (%s); %d so far'
+                                      % (src, topic, err, self.malformed))
+            return
+        self.channel.send(src, topic, payload, nbytes, now)
+
+    def extra_loss(self, src, dst, t):
+        return self.faults.extra_loss(t, src, dst)
+
+    def fault_msg(self, e):
+        return FaultEvent(stamp=stamp(e.time), kind=e.kind, subject=e.subject, starting=e.starting, index=e.index)
+
+    def on_fault_repeat(self, _now):
+        for e in self.fault_events[:self.fault_sent]:
+            self.fault_pub.publish(self.fault_msg(e))
+
+    def on_tick(self, now):
+        while self.fault_sent < len(self.fault_events) and self.fault_events[self.fault_sent].time <= now:
+            e = self.fault_events[self.fault_sent]
+            self.fault_sent += 1
+            self.ctx.loginfo('globalsync: sim %.1f s: fault %d %s %s %s', now, e.index, e.kind, e.subject,
+                             'starts' if e.starting else 'ends')
+            self.fault_pub.publish(self.fault_msg(e))
+        if self.adv:
+            for topic, payload, nbytes in self.adv.due(now):
+                self.channel.send(adv.INTRUDER, topic, payload, nbytes, now)
+        for d in self.channel.advance(now):
+            if d.dst != adv.INTRUDER:
+                self.pubs[(d.dst, d.topic)].publish(d.payload)
+
+    def on_stats(self, now):
+        out = ChannelStats(stamp=stamp(now), malformed=self.malformed)
+        for (src, dst, topic), s in sorted(self.channel.stats.items()):
+            dist = self.distance(src, dst)
+            out.links.append(LinkStats(
+                src=src, dst=dst, topic=topic,
+                offered_msgs=s.offered_msgs, offered_bytes=s.offered_bytes,
+                delivered_msgs=s.delivered_msgs, delivered_bytes=s.delivered_bytes,
+                dropped_msgs=s.dropped_msgs, dropped_bytes=s.dropped_bytes,
+                dropped_loss=s.dropped_loss, dropped_range=s.dropped_range, dropped_queue=s.dropped_queue,
+                dropped_fault=s.dropped_fault,
+                dropped_bad_tag=s.dropped_bad_tag, dropped_unknown_sender=s.dropped_unknown_sender,
+                dropped_replay=s.dropped_replay, dropped_sender_mismatch=s.dropped_sender_mismatch,
+                dropped_undecodable=s.dropped_undecodable,
+                queue_length=s.queued, mean_latency=s.mean_latency, max_latency=s.latency_max,
+                distance=dist, bps=self.channel.model.bps(dist)))
+        self.stats_pub.publish(out)
+        if self.adv_pub is not None:
+            self.adv_pub.publish(String(data=yaml.safe_dump(self.adv.summary(), default_flow_style=True)))
+
+    def diagnostics(self, _now):
+        """For swarm_main.diagnostics: bad messages and full-queue drops (loss and range drops
+        are the channel model, not a fault of the node), every link's rate and backlog."""
+        backlog, queue_drops = {}, 0
+        for (src, dst, _topic), s in self.channel.stats.items():
+            backlog[(src, dst)] = backlog.get((src, dst), 0) + s.queued
+            queue_drops += s.dropped_queue
+        values = {}
+        for (src, dst), queued in sorted(backlog.items()):
+            values['%s->%s bps' % (src, dst)] = float(self.channel.model.bps(self.distance(src, dst)))
+            values['%s->%s backlog' % (src, dst)] = queued
+        return {'drops': {'malformed': self.malformed, 'queue full': queue_drops}, 'values': values}

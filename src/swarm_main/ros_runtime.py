@@ -1,0 +1,334 @@
+"""The rospy runtime: one process per node, and the one start-up path of every node executable.
+
+``main(name)`` (called by the ``nodes/<name>`` shims) does, for every node type:
+
+1. ``rospy.init_node(name)``;
+2. builds the node class of ``swarm_main.node_registry`` with a ``RosContext``; a
+   ``ParamError`` prints its one line and exits with status 2 (a launch with ``required="true"``
+   then ends loudly instead of running with a bad value);
+3. warns once about private parameters the node did not read (``runtime.unread_params``);
+4. waits until every ``required`` subscription is connected (``Wiring``, below);
+5. sets ``/scenario/ready/<node>``: the clock starts sim time only once every node listens;
+6. spins, and exits with the node's exit code (``ctx.shutdown(code)``, e.g. the monitor's 1 for
+   MISSION NOT VERIFIED).
+
+``RosContext`` serialises every callback of its node (subscriptions, timers, services, shutdown
+hooks and the constructor) with one re-entrant lock, so node classes hold no locks; timers are
+created with ``reset=True`` (a clock that restarts would otherwise kill them). This module is the
+only one of the package that imports rospy. The clock node runs here too (``run_clock``): it is
+the only node that sleeps on wall time.
+
+Why the wiring wait. With some 45 rospy processes starting at once on two cores, a subscriber
+now and then never gets connected to a publisher that does exist: rospy does not retry when the
+master's update or the TCP handshake fails at start-up. In a measured Test 2 rostest robot3's
+bidding was never connected to its own authority's ``taskstatus``; it bid all mission long but
+never learned it had won anything, so robot3 completed nothing and the mission stayed
+unverified. Nothing in the log said so. ``Wiring.wait`` blocks until every subscription marked
+``required`` (its publisher is part of the scenario) has a connection; one still unconnected
+after ``retry`` seconds is dropped and made again, which registers it with the master afresh.
+The wait runs after the constructor has created the node's publishers (so no two nodes wait for
+each other), on wall time (sim time has not started), and gives up loudly after
+``/wiring_timeout`` wall seconds (config/scenario.yaml), logging the topics still unconnected.
+"""
+import functools
+import os
+import sys
+import threading
+import time
+
+import rospy
+
+from swarm_main import diagnostics, node_registry
+from swarm_main.params import ParamError
+from swarm_main.runtime import MISSING, NodeContext, ServiceUnavailable, config_keys, unread_params
+
+
+class Wiring(object):
+    """``rospy.Subscriber`` plus a note of the arguments, so that a subscription can be made
+    again; ``wait`` blocks until every required one is connected (module docstring)."""
+
+    def __init__(self):
+        self._subs = []   # [spec, subscriber]; spec = (topic, type, callback, args, queue_size, required)
+
+    def subscribe(self, topic, msg_type, callback, callback_args=None, queue_size=None, required=True):
+        spec = (topic, msg_type, callback, callback_args, queue_size, required)
+        entry = [spec, self._make(spec)]
+        self._subs.append(entry)
+        return entry[1]
+
+    @staticmethod
+    def _make(spec):
+        topic, msg_type, callback, callback_args, queue_size, _ = spec
+        return rospy.Subscriber(topic, msg_type, callback, callback_args, queue_size=queue_size)
+
+    @property
+    def required(self):
+        return any(e[0][5] for e in self._subs)
+
+    def unconnected(self):
+        """Resolved names of the required subscriptions without a connection."""
+        return [e[1].resolved_name for e in self._subs if e[0][5] and e[1].get_num_connections() == 0]
+
+    def wait(self, timeout=120.0, retry=5.0, poll=0.1):
+        """Block (wall time) until every required subscription is connected; see the module
+        docstring. Returns the names still unconnected at `timeout` (empty when all are)."""
+        start = time.monotonic()
+        since = {id(e): start for e in self._subs}
+        while not rospy.is_shutdown():
+            now = time.monotonic()
+            missing = [e for e in self._subs if e[0][5] and e[1].get_num_connections() == 0]
+            if not missing:
+                return []
+            if now - start > timeout:
+                names = [e[1].resolved_name for e in missing]
+                rospy.logerr('%s: still not connected after %.0f s: %s', rospy.get_name(), timeout, names)
+                return names
+            for entry in missing:
+                if now - since[id(entry)] > retry:
+                    rospy.logwarn('%s: %s has no publisher connected yet; subscribing again',
+                                  rospy.get_name(), entry[1].resolved_name)
+                    entry[1].unregister()
+                    entry[1] = self._make(entry[0])
+                    since[id(entry)] = now
+            time.sleep(poll)
+        return self.unconnected()
+
+
+class _Raw(object):
+    """The AnyMsg callback of ``subscribe_raw``: checks the connection header's type and
+    deserialises, so the node sees ``(msg, nbytes)`` or ``(None, error_text)``."""
+
+    def __init__(self, msg_class, callback):
+        self.msg_class, self.callback = msg_class, callback
+
+    def __call__(self, raw):
+        try:
+            type_name = raw._connection_header['type']
+            if type_name != self.msg_class._type:
+                raise ValueError('type %s, expected %s' % (type_name, self.msg_class._type))
+            msg = self.msg_class().deserialize(raw._buff)
+        except Exception as err:   # untrusted input: the node counts it, never crash here
+            return self.callback(None, str(err))
+        return self.callback(msg, len(raw._buff))
+
+
+class RosContext(NodeContext):
+    def __init__(self, name):
+        self.name = name
+        self.namespace = rospy.get_namespace().strip('/')
+        self.read_private = set()
+        self.lock = threading.RLock()
+        self.wiring = Wiring()
+        self.exit_code = 0
+
+    def _locked(self, callback):
+        @functools.wraps(callback)
+        def call(*args):
+            with self.lock:
+                return callback(*args)
+        return call
+
+    def _lookup(self, resolved_name):
+        return rospy.get_param(resolved_name, MISSING)
+
+    def publisher(self, topic, msg_class, latch=False, queue_size=10):
+        return rospy.Publisher(topic, msg_class, queue_size=queue_size, latch=latch)
+
+    def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
+        self.wiring.subscribe(topic, msg_class, self._locked(callback), queue_size=queue_size, required=required)
+
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
+        self.wiring.subscribe(topic, rospy.AnyMsg, _Raw(msg_class, self._locked(callback)),
+                              queue_size=queue_size, required=required)
+
+    def service(self, name, srv_class, handler):
+        rospy.Service(name, srv_class, self._locked(handler))
+
+    def service_proxy(self, name, srv_class, timeout):
+        proxy = rospy.ServiceProxy(name, srv_class)
+
+        def call(*args):
+            try:
+                proxy.wait_for_service(timeout=timeout)
+                return proxy(*args)
+            except (rospy.ServiceException, rospy.ROSException) as err:
+                raise ServiceUnavailable(str(err))
+        return call
+
+    def now(self):
+        return rospy.get_time()
+
+    def timer(self, period, callback, oneshot=False):
+        locked = self._locked(lambda: callback(rospy.get_time()))
+        return rospy.Timer(rospy.Duration(period), lambda _event: locked(), oneshot=oneshot, reset=True)
+
+    def loginfo(self, fmt, *args):
+        rospy.loginfo(fmt, *args)
+
+    def logwarn(self, fmt, *args):
+        rospy.logwarn(fmt, *args)
+
+    def logerr(self, fmt, *args):
+        rospy.logerr(fmt, *args)
+
+    def on_shutdown(self, callback):
+        rospy.on_shutdown(self._locked(callback))
+
+    def shutdown(self, code=0, reason=''):
+        self.exit_code = code
+        rospy.signal_shutdown(reason or 'shutdown')
+
+    def warn_unread(self, node_cls):
+        """Step 3 of main: one warning per private key no node of the package reads."""
+        present = rospy.get_param('~', {})
+        if not isinstance(present, dict):
+            return []
+        shared = getattr(node_cls, 'SHARED_CONFIG', ())
+        keys = config_keys(shared, config_dir()) if shared else set()
+        unread = unread_params(present.keys(), self.read_private, keys)
+        for key in unread:
+            rospy.logwarn('%s: parameter ~%s is not read by this node (misspelt or left over?)',
+                          rospy.get_name(), key)
+        return unread
+
+
+def config_dir():
+    import rospkg
+    return os.path.join(rospkg.RosPack().get_path('adaptive_autonomy'), 'config')
+
+
+def _fatal(err):
+    rospy.logfatal("%s: %s", rospy.get_name(), err)
+    sys.stderr.write("%s: %s\n" % (rospy.get_name(), err))
+    sys.exit(2)
+
+
+def main(name):
+    """The start-up path of node executable ``name`` (module docstring); does not return."""
+    rospy.init_node(name)
+    if name == 'clock':
+        sys.exit(run_clock())
+    cls = node_registry.node_class(name)
+    ctx = RosContext(name)
+    try:
+        with ctx.lock:
+            diagnostics.attach(ctx)
+            ctx.node = cls(ctx)   # the context keeps the node alive while rospy spins
+            diagnostics.start(ctx, ctx.node)
+        ctx.warn_unread(cls)
+        if ctx.wiring.required:
+            ctx.wiring.wait(ctx.param('/wiring_timeout', low=0.0, low_open=True))
+    except ParamError as err:
+        _fatal(err)
+    # Tells the clock this node is wired up, so sim time starts only when everyone listens.
+    rospy.set_param('/scenario/ready' + rospy.get_name(), True)
+    rospy.spin()
+    sys.exit(ctx.exit_code)
+
+
+# -- the clock: the only node that sleeps on wall time ----------------------------------------
+
+def unrecorded_topics(system_state, recorder):
+    """Topics someone publishes that ``recorder`` (rosbag record -a) does not subscribe to yet.
+
+    ``system_state``: the master's getSystemState() answer [publishers, subscribers, services],
+    each a list of (topic, [node names]).
+    """
+    publishers, subscribers = system_state[0], system_state[1]
+    recorded = {topic for topic, nodes in subscribers if recorder in nodes}
+    return sorted(topic for topic, nodes in publishers
+                  if topic not in recorded and any(n != recorder for n in nodes))
+
+
+def wait_for_nodes(ready_names, registered_names, timeout, idle=None):
+    """Block (wall time) until the named nodes are ready; False on timeout.
+
+    ready_names have set /scenario/ready/<node> (``main``, after wiring their topics);
+    registered_names (rosbag record) must then be registered with the master and subscribed to
+    every topic published by then. Once the ready names are all there, ``/scenario/nodes_ready``
+    is set: the recorder (scripts/record_when_ready) starts on it, because ``rosbag record -a``
+    looks for topics once at start and then only on a sim-time timer, frozen until we start;
+    a recorder that started with the nodes left the first 7-90 s of sim time out of the bag.
+    """
+    import rosgraph
+    deadline = time.time() + timeout
+    master = rosgraph.Master(rospy.get_name())
+    rospy.set_param('/scenario/nodes_ready', False)   # a long-lived master may hold an old True
+    announced = False
+    while not rospy.is_shutdown():
+        missing = [n for n in ready_names if not rospy.has_param('/scenario/ready' + n)]
+        if not missing and not announced:
+            rospy.set_param('/scenario/nodes_ready', True)   # scripts/record_when_ready starts now
+            announced = True
+        if registered_names and not missing:
+            state = master.getSystemState()
+            registered = {n for kind in state for _, nodes in kind for n in nodes}
+            missing += [n for n in registered_names if n not in registered]
+            for recorder in registered_names:
+                if recorder in registered:
+                    missing += ['%s (not yet recording %s)' % (recorder, t)
+                                for t in unrecorded_topics(state, recorder)[:3]]
+        if not missing:
+            return True
+        if time.time() > deadline:
+            rospy.logerr('clock: still waiting for %s after %.0f s; starting anyway', missing, timeout)
+            return False
+        if idle is not None:
+            idle()
+        time.sleep(0.2)
+    return True
+
+
+def run_clock():
+    """The live clock (swarm_main.nodes.clock has its contract): wait for every node, then
+    publish /clock in steps of ~step sim s, speed/step ticks per wall second. Returns the exit
+    status: 2 on a bad parameter, else 0."""
+    from rosgraph_msgs.msg import Clock as ClockMsg
+    from std_msgs.msg import String
+    from swarm_main.nodes.clock import Clock
+
+    ctx = RosContext('clock')
+    try:
+        with ctx.lock:
+            diagnostics.attach(ctx)
+            clock = Clock(ctx)
+            diagnostics.start(ctx, clock)
+        ctx.warn_unread(Clock)
+    except ParamError as err:
+        sys.stderr.write('clock: %s\n' % err)
+        return 2
+    schedule = clock.schedule
+    pub = rospy.Publisher('/clock', ClockMsg, queue_size=1)
+    progress = rospy.Publisher('/scenario/progress', String, queue_size=1, latch=True)
+    # 1 ns, not 0, and again while we wait (a late subscriber such as the recorder must get
+    # one): roscpp treats sim time 0 as "not yet valid", and rosbag record waits for a valid
+    # time before it subscribes to anything, so with 0 it recorded nothing until sim time ran.
+    # No node acts on 1 ns (every timer's first period is >= the clock step).
+    def hold_at_start():
+        pub.publish(ClockMsg(clock=rospy.Time(0, 1)))
+    hold_at_start()
+    wall_wait = time.time()
+    wait_for_nodes(clock.wait_for, clock.wait_for_registered, clock.wait_timeout, idle=hold_at_start)
+    rospy.loginfo('clock: %d nodes ready after %.1f s wall; running at %.1fx, %.3f s sim per tick',
+                  len(clock.wait_for), time.time() - wall_wait, schedule.speed, schedule.sim_step)
+    wall_start = last_report = last_log = time.time()
+    while not rospy.is_shutdown():
+        delay = schedule.next_wall_due(wall_start) - time.time()
+        if delay > 0:
+            time.sleep(delay)
+        now = schedule.tick()
+        pub.publish(ClockMsg(clock=rospy.Time.from_sec(now)))
+        wall = time.time()
+        if wall - last_report >= 1.0:
+            last_report = wall
+            with ctx.lock:
+                line = clock.progress_line(now, now / max(wall - wall_start, 1e-9))
+            progress.publish(String(data=line))
+            if clock.progress_period and wall - last_log >= clock.progress_period:
+                last_log = wall
+                rospy.loginfo('progress: %s', line)
+        if clock.duration and now >= clock.duration:
+            rospy.loginfo('clock: reached duration %.1f s sim in %.1f s wall (real-time factor %.2f)',
+                          now, wall - wall_start, now / max(wall - wall_start, 1e-9))
+            break
+    return 0
