@@ -45,11 +45,13 @@ set(NODE_SCRIPTS
   nodes/trusttimespagerank
   nodes/vehicle_simulator
   nodes/visualizer
-  scripts/run_scenario scripts/replay_play scripts/record_when_ready analysis/analyse_bag analysis/summarise_seeds)
+  scripts/run_scenario scripts/replay_play scripts/record_when_ready scripts/faults_table
+  analysis/analyse_bag analysis/summarise_seeds)
 
 catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+install(PROGRAMS scripts/improved_table DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -114,16 +114,22 @@ def in_distribution(cid, section, claim, thesis_value, samples, test, metric, la
                 REPRODUCED if inside else NOT_REPRODUCED, why)
 
 
+def _rank_test(samples, lower, higher, metric):
+    """(p of a one-sided Mann-Whitney U that ``lower`` < ``higher``, the 'ours' text)."""
+    x, y = _values(samples, lower, metric), _values(samples, higher, metric)
+    u, p = stats.mann_whitney_u(x, y, alternative='less')
+    ours = '%s: %s; %s: %s; U = %s, %s' % (_name(lower), _summary(x), _name(higher), _summary(y),
+                                             fmt(u, 1), _p(p))
+    return p, ours
+
+
 def ordered(cid, section, claim, thesis, samples, lower, higher, metric, label):
     """One-sided rank test: ``lower``'s seeds tend to have less ``metric`` than ``higher``'s."""
     testtxt = '%s < %s in %s: one-sided Mann-Whitney U over seeds' % (_name(lower), _name(higher), label)
     missing = _missing(samples, (lower, higher), metric)
     if missing:
         return _no_data(cid, section, claim, thesis, testtxt, missing, metric)
-    x, y = _values(samples, lower, metric), _values(samples, higher, metric)
-    u, p = stats.mann_whitney_u(x, y, alternative='less')
-    ours = '%s: %s; %s: %s; U = %s, %s' % (_name(lower), _summary(x), _name(higher), _summary(y),
-                                             fmt(u, 1), _p(p))
+    p, ours = _rank_test(samples, lower, higher, metric)
     if p < ALPHA:
         return _row(cid, section, claim, thesis, testtxt, ours, REPRODUCED,
                     '%s < %s' % (_p(p), fmt(ALPHA)))
@@ -139,10 +145,7 @@ def not_improved(cid, section, claim, thesis, samples, better, worse, metric, la
     missing = _missing(samples, (better, worse), metric)
     if missing:
         return _no_data(cid, section, claim, thesis, testtxt, missing, metric)
-    x, y = _values(samples, better, metric), _values(samples, worse, metric)
-    u, p = stats.mann_whitney_u(x, y, alternative='less')
-    ours = '%s: %s; %s: %s; U = %s, %s' % (_name(better), _summary(x), _name(worse), _summary(y),
-                                             fmt(u, 1), _p(p))
+    p, ours = _rank_test(samples, better, worse, metric)
     if p >= ALPHA:
         return _row(cid, section, claim, thesis, testtxt, ours, REPRODUCED,
                     '%s >= %s: no significant improvement in %s' % (_p(p), fmt(ALPHA), _name(better)))
