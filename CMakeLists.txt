@@ -26,6 +26,7 @@ catkin_package(CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs std_msgs)
 
 # Node executables keep the thesis's node names (misspellings fixed).
 set(NODE_SCRIPTS
+  nodes/agent
   nodes/auction
   nodes/authority
   nodes/bidding

@@ -16,6 +16,8 @@ seed: 0              # loss draws; the same seed drops the same packets
 fixed_positions: {}  # agents without odometry other than BASE (which is at /base_position)
 tick: 0.05           # sim s between channel updates (bounded below by the clock step)
 stats_period: 1.0    # sim s between /channel/stats messages
+stats_all_links_up_to: 11  # agents (BASE included); with more, /channel/stats comes every stats_period *
+                     # agents / stats_all_links_up_to s and carries only the entries that changed (issue 10)
 fault_repeat: 10.0    # sim s: the fault events so far are re-published on /scenario/faults (late recorders)
 # Wire format (issue 14, swarm_main.wire; launch args codec:=, auth:=, keys:=). The faithful
 # default charges each message its ROS serialisation and authenticates nothing.
@@ -23,4 +25,7 @@ codec: ros           # ros | compact (swarm_main.codec: 1-byte agent indexes, qu
 auth: false          # frames carry a sequence number and a 4-byte HMAC-SHA256 tag (swarm_main.auth)
 keys: ''             # key file (yaml agent -> hex key), set by keys:=; empty = derived from seed
 output: ''           # the run's bag (set by the launch): derived keys go to keys.yaml beside it
-authority: claimed   # claimed | receiver: a received decision's authority is the receiver's own PageRank of its decider
+# Receiver-side bounds on selfish roster members (issue 14, thesis 9.5.1; swarm_main.bounds). Off = thesis.
+trust_cap: 0.0       # 0 = off; else the largest share of a received TrustTable one agent may get (0.5 measured)
+bid_cap: false       # true: a received bid is cut to value / (distance the bidder may be from the task)
+bid_cap_speed: 0.5   # m/s the bidder may have moved since its last known state (config/simulator.yaml max_speed)

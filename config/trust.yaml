@@ -12,4 +12,4 @@ pagerank_rate: 1.0              # Hz sim: MyPagerank recomputed and published
 table_timeout: 10.0            # s: forget a sender's trust table after this (0 = never); a frozen table of an
                                 # agent out of range would keep injecting its old PageRank and the
                                 # ranks would no longer sum to 1
-max_entries: 64                 # longest IdValArray accepted from another agent
+max_entries: 256                # longest IdValArray accepted from another agent (64 stopped trust above 63 AUVs)

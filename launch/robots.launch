@@ -2,10 +2,13 @@
   <!-- robot1..robotN, one agent.launch each. roslaunch has no loop, so this file includes
        itself with n - 1. -->
   <arg name="n"/>
+  <arg name="layout" default="node"/>
   <include file="$(find adaptive_autonomy)/launch/agent.launch">
     <arg name="agent" value="robot$(arg n)"/>
+    <arg name="layout" value="$(arg layout)"/>
   </include>
   <include if="$(eval int(n) > 1)" file="$(find adaptive_autonomy)/launch/robots.launch">
     <arg name="n" value="$(eval int(n) - 1)"/>
+    <arg name="layout" value="$(arg layout)"/>
   </include>
 </launch>

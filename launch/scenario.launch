@@ -18,6 +18,7 @@
   <arg name="codec" default="" doc="wire format of the channel: ros (ROS serialisation, the faithful packet sizes) or compact (swarm_main.codec); empty = config/channel.yaml's (ros)"/>
   <arg name="auth" default="" doc="authenticated frames, true/false: sequence number and 4-byte HMAC tag per frame (swarm_main.auth); empty = config/channel.yaml's (false)"/>
   <arg name="keys" default="" doc="key file (yaml: agent -> hex key) for auth:=true; empty = keys derived from the seed, written to keys.yaml next to the bag"/>
+  <arg name="layout" default="node" doc="processes: node (one rospy process per node) or agent (one per agent, running all its node classes; same topics, parameters and bags)"/>
   <arg name="channel_file" default="$(eval channel if channel.endswith('.yaml') else find('adaptive_autonomy') + '/config/channels/' + channel + '.yaml')"/>
   <arg name="bag_path" value="$(eval bag if bag == '' or bag.startswith('/') else env('PWD') + '/' + bag)"/>
 
@@ -65,10 +66,12 @@
 
   <include file="$(find adaptive_autonomy)/launch/robots.launch">
     <arg name="n" value="$(arg agents)"/>
+    <arg name="layout" value="$(arg layout)"/>
   </include>
   <include file="$(find adaptive_autonomy)/launch/agent.launch">
     <arg name="agent" value="BASE"/>
     <arg name="is_base" value="true"/>
+    <arg name="layout" value="$(arg layout)"/>
   </include>
 
   <!-- The live view (issue 15): an observer, not in config/nodes.yaml, so sim time never waits for it. -->

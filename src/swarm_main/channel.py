@@ -122,18 +122,30 @@ class TopicStats(object):
 
 
 class _Link(object):
-    __slots__ = ('queue', 'busy_until', 'rng', 'current')
+    __slots__ = ('src', 'dst', 'index', 'queue', 'busy_until', 'rng', 'current', 'wake', 'topics')
 
-    def __init__(self, rng):
+    def __init__(self, src, dst, index, rng):
+        self.src, self.dst, self.index = src, dst, index   # index: position in Channel.links
         self.queue = deque()   # (sent, topic, payload, nbytes)
         self.busy_until = -math.inf
         self.rng = rng
         self.current = None    # (heap seq, Delivery) of the message on the air, if it will arrive
+        self.wake = None       # when the queue's head can start (its entry in Channel._wake)
+        self.topics = {}       # topic -> TopicStats (the same objects as in Channel.stats)
 
 
 class Channel(object):
     """FIFO links between agents. Call send() when a message is offered and advance(now) often;
-    advance returns the deliveries due by `now`, in arrival order."""
+    advance returns the deliveries due by `now`, in arrival order.
+
+    Event-driven (issue 10): advance() touches only the links that have something to do, not
+    all N^2 of them: those whose queue's head can start by `now` (a heap of wake-up times), and,
+    when the model has an unlimited zone (min_dist > 0), those with a transmission on the air,
+    which a pair coming inside min_dist cuts short. Due links are served in the order of
+    ``links`` (the order a scan of every link had), so the deliveries, drops, times and random
+    draws are exactly those of the scan: the heap sequence numbers that break ties between equal
+    arrival times are taken in the same order.
+    """
 
     def __init__(self, agents, model, distance, seed=0, sound_speed=SOUND_SPEED, max_queue=0,
                  blocked=None, extra_loss=None, accept=None):
@@ -152,60 +164,81 @@ class Channel(object):
         if len(set(agents)) != len(agents):
             raise ParamError("parameter agents: invalid value %r (duplicate names)" % (agents,))
         self.agents = list(agents)
+        self._agent_set = set(self.agents)
         self.model = model
         self.distance = distance
         self.sound_speed = sound_speed
         self.links = {}
+        self._targets = {}       # src -> its links, in the order of agents (a broadcast's order)
         for src in self.agents:
             for dst in self.agents:
                 if src != dst:
                     # crc32, not hash(): str hashes change between processes.
                     link_seed = zlib.crc32(('%d/%s/%s' % (seed, src, dst)).encode())
-                    self.links[(src, dst)] = _Link(random.Random(link_seed))
+                    link = _Link(src, dst, len(self.links), random.Random(link_seed))
+                    self.links[(src, dst)] = link
+                    self._targets.setdefault(src, []).append(link)
+        self._link_list = list(self.links.values())
         self.stats = {}          # (src, dst, topic) -> TopicStats
         self._in_flight = []     # heap of (arrival, seq, Delivery)
         self._cancelled = set()  # heap seqs superseded by an earlier arrival (see _cut_short)
         self._seq = 0
+        self._wake = []          # heap of (time, link index): a queue's head can start then
+        # Only a model with an unlimited zone (min_dist > 0) can cut a transmission short; then
+        # the links on the air are watched at every advance, as the scan did.
+        self._cuts = model.min_dist > 0.0
+        self._busy = set()       # link indexes with a transmission on the air (only if _cuts)
 
-    def _stats(self, src, dst, topic):
-        key = (src, dst, topic)
-        s = self.stats.get(key)
+    def _stats(self, link, topic):
+        s = link.topics.get(topic)
         if s is None:
-            s = self.stats[key] = TopicStats()
+            s = link.topics[topic] = self.stats[(link.src, link.dst, topic)] = TopicStats()
         return s
 
     def send(self, src, topic, payload, nbytes, now, dst=None):
         """Offer a message from `src` to every other agent (or only to `dst`)."""
-        if src not in self.agents:
+        if src not in self._agent_set:
             raise KeyError(src)
-        targets = [dst] if dst is not None else [a for a in self.agents if a != src]
-        for d in targets:
-            link = self.links[(src, d)]
+        targets = self._targets.get(src, ()) if dst is None else [self.links[(src, dst)]]
+        blocked, max_queue = self.blocked, self.max_queue
+        for link in targets:
             # Start what can start first, so the queue bound sees the queue as it is now
             # (inside min_dist it is empty: the link drains at once).
-            self._service(src, d, link, now)
-            s = self._stats(src, d, topic)
+            if link.queue or link.busy_until > now:
+                self._service(link, now)
+            s = self._stats(link, topic)
             s.offered_msgs += 1
             s.offered_bytes += nbytes
-            if self.blocked is not None and self.blocked(src, d, now):
+            if blocked is not None and blocked(src, link.dst, now):
                 s.drop(nbytes, 'fault')
                 continue
-            if self.max_queue and len(link.queue) >= self.max_queue:
+            if max_queue and len(link.queue) >= max_queue:
                 s.drop(nbytes, 'queue')
                 continue
             link.queue.append((now, topic, payload, nbytes))
             s.queued += 1
-            self._service(src, d, link, now)
+            self._service(link, now)
 
-    def _start_transmissions(self, now):
-        for (src, dst), link in self.links.items():
-            if link.queue or link.busy_until > now:
-                self._service(src, dst, link, now)
+    def _due_links(self, now):
+        """Indexes of the links a scan of every link would find something to do on at `now`."""
+        wake, links = self._wake, self._link_list
+        due = set()
+        while wake and wake[0][0] <= now:
+            t, i = heapq.heappop(wake)
+            link = links[i]
+            if link.wake == t:       # else a stale entry: the head's time changed since
+                link.wake = None
+                due.add(i)
+        if self._busy:
+            busy, self._busy = self._busy, set()
+            due.update(i for i in busy if links[i].busy_until > now)
+        return sorted(due)
 
-    def _service(self, src, dst, link, now):
+    def _service(self, link, now):
         """Start every queued message of one link that can start by `now`."""
         if not link.queue and link.busy_until <= now:
             return
+        src, dst = link.src, link.dst
         dist = self.distance(src, dst)
         if math.isfinite(dist) and self.model.unlimited(dist):
             self._cut_short(link, dist, now)
@@ -215,7 +248,7 @@ class Channel(object):
             if start > now:
                 break
             link.queue.popleft()
-            s = self._stats(src, dst, topic)
+            s = self._stats(link, topic)
             s.queued -= 1
             # Unknown position (no odometry yet) counts as out of range.
             bps = self.model.bps(dist) if math.isfinite(dist) else 0.0
@@ -243,6 +276,16 @@ class Channel(object):
             delivery = Delivery(src, dst, topic, payload, nbytes, sent, arrival)
             heapq.heappush(self._in_flight, (arrival, self._seq, delivery))
             link.current = (self._seq, delivery)
+        # Book the link's next event: its head's start, and its airtime if it can be cut short.
+        if link.queue:
+            t = max(link.queue[0][0], link.busy_until)
+            if t != link.wake:
+                link.wake = t
+                heapq.heappush(self._wake, (t, link.index))
+        else:
+            link.wake = None
+        if self._cuts and link.busy_until > now:
+            self._busy.add(link.index)
 
     def _cut_short(self, link, dist, now):
         """The link is inside min_dist now: unlimited from here on, so a transmission begun at a
@@ -264,17 +307,20 @@ class Channel(object):
 
     def advance(self, now):
         """Start what can start by `now` and return every delivery with arrival <= now."""
-        self._start_transmissions(now)
+        links = self._link_list
+        for i in self._due_links(now):
+            self._service(links[i], now)
         out = []
         while self._in_flight and self._in_flight[0][0] <= now:
             _, seq, d = heapq.heappop(self._in_flight)
             if seq in self._cancelled:
                 self._cancelled.discard(seq)
                 continue
+            link = self.links[(d.src, d.dst)]
             if self.blocked is not None and self.blocked(d.src, d.dst, d.arrival):
-                self._stats(d.src, d.dst, d.topic).drop(d.nbytes, 'fault')
+                self._stats(link, d.topic).drop(d.nbytes, 'fault')
                 continue
-            s = self._stats(d.src, d.dst, d.topic)
+            s = self._stats(link, d.topic)
             cause = self.accept(d) if self.accept is not None else ''
             if cause:
                 s.drop(d.nbytes, cause)
@@ -291,10 +337,10 @@ class Channel(object):
         """Earliest future time at which something happens, or None (for efficient timers)."""
         while self._in_flight and self._in_flight[0][1] in self._cancelled:
             self._cancelled.discard(heapq.heappop(self._in_flight)[1])
-        times = [a for a, _, _ in self._in_flight[:1]]
-        for link in self.links.values():
-            if link.queue:
-                times.append(max(link.queue[0][0], link.busy_until))
+        wake, links = self._wake, self._link_list
+        while wake and links[wake[0][1]].wake != wake[0][0]:
+            heapq.heappop(wake)
+        times = [a for a, _, _ in self._in_flight[:1]] + [t for t, _ in wake[:1]]
         return min(times) if times else None
 
     def queue_length(self, src, dst):

@@ -1,4 +1,6 @@
 """The rospy runtime: one process per node, and the one start-up path of every node executable.
+(With ``layout:=agent`` one process per agent runs every node class of the agent instead:
+``main_agent`` below, contract in swarm_main.agent_process.)
 
 ``main(name)`` (called by the ``nodes/<name>`` shims) does, for every node type:
 
@@ -38,28 +40,47 @@ import time
 
 import rospy
 
-from swarm_main import diagnostics, node_registry
+from swarm_main import agent_process, diagnostics, node_registry
 from swarm_main.params import ParamError
 from swarm_main.runtime import MISSING, NodeContext, ServiceUnavailable, config_keys, unread_params
 
 
 class Wiring(object):
     """``rospy.Subscriber`` plus a note of the arguments, so that a subscription can be made
-    again; ``wait`` blocks until every required one is connected (module docstring)."""
+    again; ``wait`` blocks until every required one is connected (module docstring).
 
-    def __init__(self):
+    ``name``: the node named in log lines (default: the rospy node). ``queue_sizes``: a
+    ``swarm_main.agent_process.QueueSizes`` shared by every node class of an agent process
+    (rospy has one receive queue per topic per process: the largest size asked wins);
+    ``defer``: subscribe only on ``connect()`` (the agent process connects once every class
+    is built, so that no connection is made with a smaller queue than a later class asks)."""
+
+    def __init__(self, name=None, queue_sizes=None, defer=False):
         self._subs = []   # [spec, subscriber]; spec = (topic, type, callback, args, queue_size, required)
+        self.name, self.queue_sizes, self.defer = name, queue_sizes, defer
 
     def subscribe(self, topic, msg_type, callback, callback_args=None, queue_size=None, required=True):
         spec = (topic, msg_type, callback, callback_args, queue_size, required)
-        entry = [spec, self._make(spec)]
+        if self.queue_sizes is not None:
+            self.queue_sizes.ask(topic, queue_size)
+        entry = [spec, None if self.defer else self._make(spec)]
         self._subs.append(entry)
         return entry[1]
 
-    @staticmethod
-    def _make(spec):
+    def connect(self):
+        """Make every subscription not made yet (``defer``)."""
+        for entry in self._subs:
+            if entry[1] is None:
+                entry[1] = self._make(entry[0])
+
+    def _make(self, spec):
         topic, msg_type, callback, callback_args, queue_size, _ = spec
+        if self.queue_sizes is not None:
+            queue_size = self.queue_sizes.ask(topic, queue_size)
         return rospy.Subscriber(topic, msg_type, callback, callback_args, queue_size=queue_size)
+
+    def _who(self):
+        return self.name or rospy.get_name()
 
     @property
     def required(self):
@@ -72,6 +93,7 @@ class Wiring(object):
     def wait(self, timeout=120.0, retry=5.0, poll=0.1):
         """Block (wall time) until every required subscription is connected; see the module
         docstring. Returns the names still unconnected at `timeout` (empty when all are)."""
+        self.connect()
         start = time.monotonic()
         since = {id(e): start for e in self._subs}
         while not rospy.is_shutdown():
@@ -81,12 +103,12 @@ class Wiring(object):
                 return []
             if now - start > timeout:
                 names = [e[1].resolved_name for e in missing]
-                rospy.logerr('%s: still not connected after %.0f s: %s', rospy.get_name(), timeout, names)
+                rospy.logerr('%s: still not connected after %.0f s: %s', self._who(), timeout, names)
                 return names
             for entry in missing:
                 if now - since[id(entry)] > retry:
                     rospy.logwarn('%s: %s has no publisher connected yet; subscribing again',
-                                  rospy.get_name(), entry[1].resolved_name)
+                                  self._who(), entry[1].resolved_name)
                     entry[1].unregister()
                     entry[1] = self._make(entry[0])
                     since[id(entry)] = now
@@ -112,40 +134,88 @@ class _Raw(object):
         return self.callback(msg, len(raw._buff))
 
 
+class _AgentPublisher(object):
+    """A publisher of a class in an agent process: a publish that races the process's end (the
+    topic closed under a callback already running) is dropped, not a traceback."""
+
+    def __init__(self, pub):
+        self.pub = pub
+
+    def publish(self, msg):
+        try:
+            self.pub.publish(msg)
+        except rospy.ROSException:
+            if not rospy.is_shutdown():
+                raise
+
+
 class RosContext(NodeContext):
-    def __init__(self, name):
+    """The context of one node class. ``process``: None for a process of its own (the node
+    layout); in the agent layout (``main_agent``) the ``AgentProcess`` every class of the agent
+    shares. Names are resolved here (``NodeContext.resolve``), not by rospy, so that ``~x`` of
+    class ``bidding`` is ``/<agent>/bidding/x`` in either layout (rospy would resolve it against
+    the process's node name)."""
+
+    def __init__(self, name, process=None):
         self.name = name
         self.namespace = rospy.get_namespace().strip('/')
         self.read_private = set()
         self.lock = threading.RLock()
-        self.wiring = Wiring()
+        self.process = process
+        if process is None:
+            self.wiring = Wiring()
+        else:
+            self.wiring = Wiring(self.full_name, process.sub_queues, defer=True)
         self.exit_code = 0
 
     def _locked(self, callback):
+        if self.process is not None:
+            return self._locked_in_agent(callback)
+
         @functools.wraps(callback)
         def call(*args):
             with self.lock:
                 return callback(*args)
         return call
 
+    def _locked_in_agent(self, callback):
+        # Once one class (the monitor) has ended the agent's process, rospy closes every topic
+        # of the process while the other classes' callbacks still come: they would publish to
+        # closed topics (a traceback on the screen). In the node layout those nodes live on
+        # until roslaunch stops them; here they stop with the process.
+        process = self.process
+
+        @functools.wraps(callback)
+        def call(*args):
+            with self.lock:
+                if process.exit.code is None:
+                    return callback(*args)
+        return call
+
     def _lookup(self, resolved_name):
         return rospy.get_param(resolved_name, MISSING)
 
     def publisher(self, topic, msg_class, latch=False, queue_size=10):
-        return rospy.Publisher(topic, msg_class, queue_size=queue_size, latch=latch)
+        topic = self.resolve(topic)
+        if self.process is None:
+            return rospy.Publisher(topic, msg_class, queue_size=queue_size, latch=latch)
+        # One send queue per topic per process: the largest asked wins.
+        queue_size = self.process.pub_queues.ask(topic, queue_size)
+        return _AgentPublisher(rospy.Publisher(topic, msg_class, queue_size=queue_size, latch=latch))
 
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
-        self.wiring.subscribe(topic, msg_class, self._locked(callback), queue_size=queue_size, required=required)
+        self.wiring.subscribe(self.resolve(topic), msg_class, self._locked(callback), queue_size=queue_size,
+                              required=required)
 
     def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
-        self.wiring.subscribe(topic, rospy.AnyMsg, _Raw(msg_class, self._locked(callback)),
+        self.wiring.subscribe(self.resolve(topic), rospy.AnyMsg, _Raw(msg_class, self._locked(callback)),
                               queue_size=queue_size, required=required)
 
     def service(self, name, srv_class, handler):
-        rospy.Service(name, srv_class, self._locked(handler))
+        rospy.Service(self.resolve(name), srv_class, self._locked(handler))
 
     def service_proxy(self, name, srv_class, timeout):
-        proxy = rospy.ServiceProxy(name, srv_class)
+        proxy = rospy.ServiceProxy(self.resolve(name), srv_class)
 
         def call(*args):
             try:
@@ -160,6 +230,8 @@ class RosContext(NodeContext):
 
     def timer(self, period, callback, oneshot=False):
         locked = self._locked(lambda: callback(rospy.get_time()))
+        if self.process is not None:   # one timer thread per agent process (AgentTimers)
+            return self.process.timers.add(period, locked, oneshot)
         return rospy.Timer(rospy.Duration(period), lambda _event: locked(), oneshot=oneshot, reset=True)
 
     def loginfo(self, fmt, *args):
@@ -172,15 +244,22 @@ class RosContext(NodeContext):
         rospy.logerr(fmt, *args)
 
     def on_shutdown(self, callback):
-        rospy.on_shutdown(self._locked(callback))
+        lock = self.lock
+
+        def call():   # always runs, in either layout (not skipped once the process is ending)
+            with lock:
+                callback()
+        rospy.on_shutdown(call)
 
     def shutdown(self, code=0, reason=''):
         self.exit_code = code
+        if self.process is not None:
+            self.process.exit.shutdown(code, self.full_name)
         rospy.signal_shutdown(reason or 'shutdown')
 
     def warn_unread(self, node_cls):
         """Step 3 of main: one warning per private key no node of the package reads."""
-        present = rospy.get_param('~', {})
+        present = rospy.get_param(self.full_name, {})   # '~' in the node layout
         if not isinstance(present, dict):
             return []
         shared = getattr(node_cls, 'SHARED_CONFIG', ())
@@ -188,7 +267,7 @@ class RosContext(NodeContext):
         unread = unread_params(present.keys(), self.read_private, keys)
         for key in unread:
             rospy.logwarn('%s: parameter ~%s is not read by this node (misspelt or left over?)',
-                          rospy.get_name(), key)
+                          self.full_name, key)
         return unread
 
 
@@ -197,10 +276,20 @@ def config_dir():
     return os.path.join(rospkg.RosPack().get_path('adaptive_autonomy'), 'config')
 
 
-def _fatal(err):
-    rospy.logfatal("%s: %s", rospy.get_name(), err)
-    sys.stderr.write("%s: %s\n" % (rospy.get_name(), err))
+def _fatal(err, name=None):
+    name = name or rospy.get_name()
+    rospy.logfatal("%s: %s", name, err)
+    sys.stderr.write("%s: %s\n" % (name, err))
     sys.exit(2)
+
+
+def _build(ctx, cls):
+    """Steps 2-3 of ``main`` for one node class (ParamError propagates)."""
+    with ctx.lock:
+        diagnostics.attach(ctx)
+        ctx.node = cls(ctx)   # the context keeps the node alive while rospy spins
+        diagnostics.start(ctx, ctx.node)
+    ctx.warn_unread(cls)
 
 
 def main(name):
@@ -211,19 +300,115 @@ def main(name):
     cls = node_registry.node_class(name)
     ctx = RosContext(name)
     try:
-        with ctx.lock:
-            diagnostics.attach(ctx)
-            ctx.node = cls(ctx)   # the context keeps the node alive while rospy spins
-            diagnostics.start(ctx, ctx.node)
-        ctx.warn_unread(cls)
+        _build(ctx, cls)
         if ctx.wiring.required:
             ctx.wiring.wait(ctx.param('/wiring_timeout', low=0.0, low_open=True))
     except ParamError as err:
         _fatal(err)
     # Tells the clock this node is wired up, so sim time starts only when everyone listens.
-    rospy.set_param('/scenario/ready' + rospy.get_name(), True)
+    rospy.set_param('/scenario/ready' + ctx.full_name, True)
     rospy.spin()
     sys.exit(ctx.exit_code)
+
+
+class AgentProcess(object):
+    """What the node classes of one agent process share (swarm_main.agent_process)."""
+
+    def __init__(self):
+        self.sub_queues = agent_process.QueueSizes()
+        self.pub_queues = agent_process.QueueSizes()
+        self.exit = agent_process.ExitStatus()
+        self.timers = AgentTimers()
+
+
+class _TimerHandle(object):
+    def __init__(self, timers, timer):
+        self.timers, self.timer = timers, timer
+
+    def shutdown(self):   # rospy.Timer's
+        with self.timers.lock:
+            self.timers.queue.cancel(self.timer)
+
+
+class AgentTimers(object):
+    """One thread that fires every timer of an agent process (agent_process.TimerQueue has
+    the rules): it waits on rospy's sim-time condition, which rospy notifies on each /clock
+    message, instead of one rospy.Timer thread per timer all woken by every tick."""
+
+    def __init__(self):
+        self.queue = agent_process.TimerQueue()
+        self.lock = threading.Lock()
+        self.thread = None
+
+    def add(self, period, callback, oneshot=False):
+        period_ns = rospy.Duration(period).to_nsec()   # as rospy.Timer rounds it
+        with self.lock:
+            return _TimerHandle(self, self.queue.add(rospy.get_rostime().to_nsec(), period_ns, callback, oneshot))
+
+    def start(self):
+        self.thread = threading.Thread(target=self.run, name='agent timers', daemon=True)
+        self.thread.start()
+
+    def run(self):
+        cond = rospy.rostime.get_rostime_cond()
+        last = None
+        while not rospy.is_shutdown():
+            with cond:
+                while not rospy.is_shutdown() and rospy.get_rostime().to_nsec() == last:
+                    cond.wait(0.5)
+                now = rospy.get_rostime().to_nsec()
+            last = now
+            for _ in range(100000):   # a bound, in case a callback re-arms itself with no delay
+                with self.lock:
+                    timer = self.queue.next_due(now)
+                if timer is None:
+                    break
+                try:
+                    timer[agent_process.TimerQueue.CALLBACK]()
+                except Exception:   # rospy's Timer thread would die of it: this timer stops
+                    import traceback
+                    rospy.logerr('timer callback failed; that timer stops:\n%s', traceback.format_exc())
+                    with self.lock:
+                        self.queue.cancel(timer)
+
+
+def main_agent():
+    """The start-up path of ``nodes/agent`` (layout:=agent): every node class of the agent
+    whose namespace this process runs in, in one rospy node ``/<agent>/agent``
+    (swarm_main.agent_process has the contract). Does not return."""
+    rospy.init_node('agent')
+    agent = rospy.get_namespace().strip('/')
+    process = AgentProcess()
+    process.timers.start()
+    contexts = []
+    name = rospy.get_name()
+    try:
+        names = agent_process.agent_node_names(rospy.get_param('/scenario/nodes'), agent,
+                                               rospy.get_param('/base_name'))
+        for name in names:
+            ctx = RosContext(name, process)
+            name = ctx.full_name
+            _build(ctx, node_registry.node_class(ctx.name))
+            contexts.append(ctx)
+        name = rospy.get_name()
+        timeout = contexts[0].param('/wiring_timeout', low=0.0, low_open=True) if contexts else 0.0
+    except ParamError as err:
+        _fatal(err, name)
+    except Exception:   # not exit 1: that is the monitor's MISSION NOT VERIFIED (run_scenario)
+        import traceback
+        traceback.print_exc()
+        sys.stderr.write('%s: failed to start (the traceback is above)\n' % name)
+        sys.exit(agent_process.EXIT_BAD_NODE)
+    for ctx in contexts:   # every class is built: subscribe with the largest queue sizes
+        ctx.wiring.connect()
+    for ctx in contexts:
+        if ctx.wiring.required:
+            ctx.wiring.wait(timeout)
+        rospy.set_param('/scenario/ready' + ctx.full_name, True)
+    rospy.loginfo('%s: %d node classes ready: %s', rospy.get_name(), len(contexts),
+                  ' '.join(c.name for c in contexts))
+    rospy.spin()
+    sys.exit(process.exit.status)
 
 
 # -- the clock: the only node that sleeps on wall time ----------------------------------------

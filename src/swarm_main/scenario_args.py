@@ -172,6 +172,7 @@ CHECKS = {
     'codec': _choice('', 'ros', 'compact'),
     'auth': _choice('', 'true', 'false'),
     'keys': _optional_file('a key file (yaml: agent -> hex key)'),
+    'layout': _choice('node', 'agent'),
 }
 
 

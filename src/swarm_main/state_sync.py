@@ -11,6 +11,8 @@ Plain Python: time is passed in as `now` (float seconds), messages as `State` va
 import dataclasses
 import math
 
+import numpy as np
+
 from pagerank_trust.reward import check_k, state_reward
 from swarm_main.params import check
 
@@ -80,6 +82,14 @@ class StateTable:
     stamps_timeout: optional seconds; a neighbour's timestamp list not refreshed for longer than
         this is forgotten (the neighbour has probably left range), so we stop relaying to it.
         None (default) keeps lists forever.
+
+    The neighbours' lists are kept as one matrix (issue 10): row = neighbour, column = agent,
+    -inf = the neighbour lists no stamp for that agent, +inf = not counted (the neighbour's own
+    entry, on which it is the authority, and rows of forgotten neighbours). Receiving a list
+    rewrites one row, a state or a relay one entry, and the relay choice is one vectorised
+    reduction over the matrix: O(N^2) float operations in numpy instead of O(N^2) Python steps
+    (about 1.9 ms per call at 101 agents before). Stamps are finite (the node validates every
+    received one), so the choice is exactly the one the pairwise loop made.
     """
 
     def __init__(self, self_id, relay_threshold, reward_k, stamps_timeout=None):
@@ -91,8 +101,15 @@ class StateTable:
         self.stamps_timeout = (None if stamps_timeout is None else
                                check('stamps_timeout', stamps_timeout, float, low=0.0))
         self._states = {}            # agent id -> State (latest known)
-        self._neighbour_stamps = {}  # neighbour -> {agent id: stamp we believe it holds}
         self._stamps_received = {}   # neighbour -> `now` of its last timestamp list
+        self._published = {}         # agent id -> stamp last given out by changed_states()
+        self._col = {}               # agent id -> column of _theirs and _ours
+        self._ids = []               # column -> agent id
+        self._row = {}               # neighbour -> row of _theirs
+        self._free_rows = []         # rows of forgotten neighbours (all +inf), reused first
+        self._nrows = 0              # rows in use or free: _theirs[:_nrows]
+        self._theirs = np.full((4, 4), math.inf)   # stamp a neighbour holds per agent
+        self._ours = np.full(4, math.nan)           # our stamp per agent, nan = no state known
 
     # -- own state --------------------------------------------------------------------------
 
@@ -101,7 +118,7 @@ class StateTable:
         if state.id != self.self_id:
             raise ValueError("update_local: state id %r is not self_id %r"
                              % (state.id, self.self_id))
-        self._states[self.self_id] = dataclasses.replace(state, sender=self.self_id)
+        self._store(dataclasses.replace(state, sender=self.self_id))
 
     # -- from neighbours --------------------------------------------------------------------
 
@@ -119,12 +136,14 @@ class StateTable:
         known_stamp = None if known is None else known.stamp
         value = state_reward(state.stamp, known_stamp, now, self.reward_k)
         if known is None or state.stamp > known.stamp:
-            self._states[state.id] = state
+            self._store(state)
         # The sender evidently holds this state, so do not relay it back. Only raise a record
         # that exists: creating a list would make the sender look as if it lacked everything.
-        their = self._neighbour_stamps.get(state.sender)
-        if their is not None and their.get(state.id, -math.inf) < state.stamp:
-            their[state.id] = state.stamp
+        row = self._row.get(state.sender)
+        if row is not None and state.id != state.sender:   # its own entry does not count
+            col = self._column(state.id)
+            if self._theirs[row, col] < state.stamp:
+                self._theirs[row, col] = state.stamp
         return state.sender, value
 
     def receive_stamps(self, sender, stamps, now=None):
@@ -137,7 +156,22 @@ class StateTable:
             return
         if self.stamps_timeout is not None and now is None:
             raise ValueError("receive_stamps: now is required when stamps_timeout is set")
-        self._neighbour_stamps[sender] = {agent: float(stamp) for agent, stamp in stamps.items()}
+        # Columns and the row first: either may grow the matrix (a view taken before would
+        # write to the old one).
+        index = self._col
+        try:
+            cols = [index[agent] for agent in stamps]
+        except KeyError:   # an agent we have not heard of yet: give it a column
+            cols = [self._column(agent) for agent in stamps]
+        values = np.fromiter(stamps.values(), float, len(stamps))
+        own = self._column(sender)
+        row = self._row.get(sender)
+        if row is None:
+            row = self._row[sender] = self._new_row()
+        line = self._theirs[row]
+        line[:] = -math.inf          # everything it does not list, it lacks
+        line[cols] = values
+        line[own] = math.inf
         self._stamps_received[sender] = None if now is None else float(now)
 
     # -- outputs ----------------------------------------------------------------------------
@@ -154,6 +188,15 @@ class StateTable:
             raise ValueError("states: max_age needs now")
         return [self._states[a] for a in sorted(self._states) if self.age(a, now) <= max_age]
 
+    def changed_states(self):
+        """Known states sorted by id that changed since the previous call (all the first time):
+        for a large swarm's `states` (issue 10), whose readers keep the newest stamp per agent
+        anyway, so resending an unchanged state tells them nothing."""
+        out = [self._states[a] for a in sorted(self._states)
+               if self._published.get(a) != self._states[a].stamp]
+        self._published.update((s.id, s.stamp) for s in out)
+        return out
+
     def state(self, agent):
         """The latest known State of `agent`, or None."""
         return self._states.get(agent)
@@ -162,6 +205,15 @@ class StateTable:
         """Seconds since the latest known state of `agent` was stamped; inf if none is known."""
         state = self._states.get(agent)
         return math.inf if state is None else float(now) - state.stamp
+
+    def neighbour_stamps(self, neighbour):
+        """{agent id: stamp} we believe `neighbour` holds (its last list, raised by what it has
+        sent or we relayed since), or None if we keep no list of it."""
+        row = self._row.get(neighbour)
+        if row is None:
+            return None
+        line = self._theirs[row]
+        return {a: float(line[c]) for a, c in self._col.items() if a != neighbour and line[c] != -math.inf}
 
     def next_outgoing(self, now):
         """The State to send on out/state now, with sender = self_id; None if we know nothing.
@@ -175,36 +227,72 @@ class StateTable:
         Without any such X the local state is sent.
         """
         self._forget_old_lists(now)
-        best_x, best_diff = None, None
-        for neighbour, their in self._neighbour_stamps.items():
-            for x, ours in self._states.items():
-                diff = self._stamp_gap(neighbour, their, x, ours)
-                if diff is None:
-                    continue
-                if best_x is None or diff > best_diff or (diff == best_diff and x < best_x):
-                    best_x, best_diff = x, diff
-        if best_x is None:
+        if not self._row:
             return self._states.get(self.self_id)
-        ours = self._states[best_x]
-        for neighbour, their in self._neighbour_stamps.items():
-            if self._stamp_gap(neighbour, their, best_x, ours) is not None:
-                their[best_x] = ours.stamp
-        return dataclasses.replace(ours, sender=self.self_id)
+        ncols = len(self._ids)
+        theirs = self._theirs[:self._nrows, :ncols]
+        ours = self._ours[:ncols]
+        # The largest gap per agent is against the neighbour furthest behind on it. An agent we
+        # hold no state of is nan (never chosen); one only its own row lists is ours - inf.
+        with np.errstate(invalid='ignore'):
+            gap = ours - theirs.min(axis=0)
+            behind = gap > self.relay_threshold
+        if not behind.any():
+            return self._states.get(self.self_id)
+        best = gap[behind].max()
+        best_x = min(self._ids[c] for c in np.flatnonzero(behind & (gap == best)))
+        col = self._col[best_x]
+        ours_stamp = self._ours[col]
+        column = theirs[:, col]
+        column[ours_stamp - column > self.relay_threshold] = ours_stamp
+        return dataclasses.replace(self._states[best_x], sender=self.self_id)
 
     # -- internals --------------------------------------------------------------------------
 
-    def _stamp_gap(self, neighbour, their, x, ours):
-        """How much newer our state of x is than neighbour's, if beyond the threshold, else None."""
-        if x == neighbour:
-            return None
-        theirs = their.get(x)
-        diff = math.inf if theirs is None else ours.stamp - theirs
-        return diff if diff > self.relay_threshold else None
+    def _store(self, state):
+        self._states[state.id] = state
+        col = self._column(state.id)   # first: it may grow self._ours
+        self._ours[col] = state.stamp
+
+    def _column(self, agent):
+        col = self._col.get(agent)
+        if col is None:
+            col = self._col[agent] = len(self._ids)
+            self._ids.append(agent)
+            if col >= self._ours.shape[0]:
+                self._grow(self._theirs.shape[0], 2 * col)
+            self._theirs[:, col] = -math.inf     # nobody has listed it yet
+            for neighbour, row in self._row.items():
+                if neighbour == agent:
+                    self._theirs[row, col] = math.inf
+            for row in self._free_rows:
+                self._theirs[row, col] = math.inf
+        return col
+
+    def _new_row(self):
+        if self._free_rows:
+            return self._free_rows.pop()
+        row = self._nrows
+        self._nrows += 1
+        if row >= self._theirs.shape[0]:
+            self._grow(2 * row, self._theirs.shape[1])
+        return row
+
+    def _grow(self, rows, cols):
+        theirs = np.full((rows, cols), math.inf)
+        old_rows, old_cols = self._theirs.shape
+        theirs[:old_rows, :old_cols] = self._theirs
+        self._theirs = theirs
+        ours = np.full(cols, math.nan)
+        ours[:old_cols] = self._ours
+        self._ours = ours
 
     def _forget_old_lists(self, now):
         if self.stamps_timeout is None:
             return
         for neighbour, received in list(self._stamps_received.items()):
             if received is not None and float(now) - received > self.stamps_timeout:
-                del self._neighbour_stamps[neighbour]
+                row = self._row.pop(neighbour)
+                self._theirs[row] = math.inf
+                self._free_rows.append(row)
                 del self._stamps_received[neighbour]

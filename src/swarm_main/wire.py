@@ -34,7 +34,7 @@ class Wire(object):
         self.classes = dict(classes)
         self.kind = codec
         self.auth = bool(auth)
-        self.codec = Codec(self.roster)
+        self.codec = Codec(self.roster) if codec != 'ros' or self.auth else None   # unframed: no 32-agent header limit
         self.framed = codec != 'ros' or self.auth
         self.senders, self.receivers = {}, {}
         if self.auth:

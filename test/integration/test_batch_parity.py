@@ -50,6 +50,11 @@ def test_live_and_batch_agree_on_the_small_mission(tmp_path):
     assert 'MISSION VERIFIED: 4 tasks' in live and 'MISSION VERIFIED: 4 tasks' in batch
     assert completed(live_bag, str(tmp_path / 'live')) == completed(batch_bag, str(tmp_path / 'batch')) \
         == [10, 11, 20, 21]
+    assert_pageranks_agree(live_bag, batch_bag)
+
+
+def assert_pageranks_agree(live_bag, batch_bag):
+    """Every agent's mean PageRank from 30 s to the end agrees within PAGERANK_TOL."""
     a, b = pageranks(live_bag), pageranks(batch_bag)
     assert sorted(a) == sorted(b) == ['BASE', 'robot1', 'robot2', 'robot3']
     end = min(max(t for t, _ in a['BASE']), max(t for t, _ in b['BASE']))

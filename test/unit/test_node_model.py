@@ -11,7 +11,7 @@ from swarm_main.runtime import resolve, unread_params
 def test_every_executable_has_a_class_and_a_shim():
     import os
     here = os.path.join(os.path.dirname(__file__), '..', '..', 'nodes')
-    shims = {n for n in os.listdir(here) if n != 'batch'}
+    shims = {n for n in os.listdir(here) if n not in ('batch', 'agent')}   # agent: layout:=agent
     assert shims == set(NODES)
     for name in NODES:
         node_class(name)

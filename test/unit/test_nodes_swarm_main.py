@@ -164,6 +164,26 @@ def test_statemessagemanagement_rewards_relays_and_drops():
     assert ctx.published('out/state')
 
 
+def test_statemessagemanagement_sends_only_changed_states_in_a_large_swarm():
+    # states_all_up_to 3 with 3 robots + BASE (4 agents): the large-swarm form (issue 10).
+    ctx, _ = make('statemessagemanagement', private={'states_all_up_to': 3})
+    ctx.deliver('state', state('robot1', 0.5))
+    ctx.set_time(1.0)
+    ctx.deliver('in/state', state('robot2', 1.0))
+    ctx.advance(1.0)
+    assert sorted(m.id for m in ctx.published('states')) == ['robot1', 'robot2']
+    ctx.deliver('in/state', state('robot2', 2.0))
+    ctx.advance(1.0)
+    later = ctx.published('states')[2:]
+    assert [(m.id, m.stamp.to_sec()) for m in later] == [('robot2', 2.0)]
+    # The thesis's swarm size keeps the full form: every known state every period.
+    ctx, _ = make('statemessagemanagement')
+    ctx.deliver('state', state('robot1', 0.5))
+    ctx.advance(1.0)
+    ctx.advance(1.0)
+    assert [m.id for m in ctx.published('states')] == ['robot1', 'robot1']
+
+
 def test_swarmfollow_moves_only_while_idle():
     ctx, _ = make('swarmfollow')
     ctx.deliver('odom', odom(0.0, 0.0, -5.0))

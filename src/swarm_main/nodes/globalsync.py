@@ -12,22 +12,26 @@ Parameters (config/channel.yaml, overlaid by config/channels/<test>.yaml):
   ~max_loss (0..1), ~seed (int), ~max_queue (messages waiting per link, 0 = unbounded),
   ~fixed_positions (dict agent -> [x, y, z] for agents without odometry), /base_position
   ([x, y, z], unless BASE is in ~fixed_positions), ~tick (float, sim s between channel
-  updates), ~stats_period (float, sim s), ~fault_repeat (float, sim s),
+  updates), ~stats_period (float, sim s), ~stats_all_links_up_to (int, agents: with more, a
+  large swarm, /channel/stats comes every stats_period * agents / this sim s and carries only
+  the link/topic entries whose counters changed since the previous message; the counters stay
+  cumulative, so the last entry per link/topic in a bag is still its total), ~fault_repeat (float, sim s),
   /scenario/faults (path of a fault file, swarm_main.faults; empty or unset = none)
 Faults: a lost robot's links and blacked-out links carry nothing and a fault's extra loss drops
   messages, all counted as dropped_fault; each start and end of a fault is published on
   /scenario/faults (adaptive_autonomy/FaultEvent, latched), and every ~fault_repeat sim s all
   that happened so far again, so that a recorder that started late still has them.
 Wire format (issue 14, swarm_main.wire): ~codec (ros | compact), ~auth (bool), ~keys (key file
-  path; empty = keys derived from ~seed and written to keys.yaml next to ~output, the bag),
-  ~authority (claimed | receiver: a delivered decision's authority is the receiver's own
-  PageRank of its decider, from /<agent>/pageranks). With codec ros and auth false nothing
-  changes; otherwise the channel charges the frame's bytes and each receiver decodes and
+  path; empty = keys derived from ~seed and written to keys.yaml next to ~output, the bag).
+  (Receiver authority, the bound of a selfish claim, is the authority node's ~authority.)
+  With codec ros and auth false nothing changes; otherwise the channel charges the frame's bytes and each receiver decodes and
   checks it on arrival, rejections counted by cause (bad_tag, unknown_sender, replay,
   sender_mismatch, undecodable). Intruder and selfish-agent fault kinds (swarm_main.adversary)
   are played here; their counts go to /channel/adversary (std_msgs/String, YAML, latched).
+  Receiver-side bounds (swarm_main.bounds, off by default): ~trust_cap (0 = off, else the largest
+  share of a received TrustTable one agent may get), ~bid_cap (bool: a received bid is cut to
+  what the receiver can recompute), ~bid_cap_speed (m/s); their counts go to /channel/adversary.
 """
-import copy
 import functools
 import importlib
 import math
@@ -37,9 +41,10 @@ import yaml
 from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
-from adaptive_autonomy.msg import ChannelStats, FaultEvent, IdValArray, LinkStats
+from adaptive_autonomy.msg import ChannelStats, FaultEvent, LinkStats
 from swarm_main import adversary as adv
 from swarm_main import auth as authmod
+from swarm_main import bounds as boundsmod
 from swarm_main import faults as faultmodel
 from swarm_main.agents import check_known
 from swarm_main.channel import Channel, LinkModel
@@ -97,11 +102,10 @@ class GlobalSync(object):
         self.wire = self.make_wire(ctx, agents)
         self.adv = adv.Adversaries(self.faults, self.wire, agents)
         self.positions.update(self.adv.positions())
-        self.authority_mode = ctx.param('~authority', kind=str)
-        if self.authority_mode not in ('claimed', 'receiver'):
-            raise ParamError('parameter ~authority: invalid value %r (valid: claimed, receiver)' % self.authority_mode)
-        self.views = {}   # agent -> {agent: PageRank} as that agent computes it (~authority receiver)
-        checked = self.wire.framed or self.adv or self.authority_mode == 'receiver'
+        self.bounds = boundsmod.Bounds(ctx.param('~trust_cap', low=0.0, high=1.0), ctx.param('~bid_cap', kind=bool),
+                                       ctx.param('~bid_cap_speed', low=0.0))
+        self.selfish = frozenset(f.agent for f in self.adv.selfish)
+        checked = self.wire.framed or self.adv or self.bounds
         self.channel = Channel(self.adv.channel_agents(), model, self.distance, seed=ctx.param('~seed', kind=int),
                                max_queue=ctx.param('~max_queue', kind=int, low=0),
                                blocked=self.faults.link_blocked if self.faults else None,
@@ -128,13 +132,16 @@ class GlobalSync(object):
             if r not in fixed:
                 ctx.subscribe('/%s/odom' % r, Odometry, functools.partial(self.on_odom, r), queue_size=1,
                               required='vehicle_simulator' in nodes['global'])
-        if self.authority_mode == 'receiver':
-            for a in agents:
-                ctx.subscribe('/%s/pageranks' % a, IdValArray, functools.partial(self.on_pageranks, a),
-                              queue_size=1, required=False)
-        self.adv_pub = ctx.publisher('/channel/adversary', String, queue_size=1, latch=True) if self.adv else None
+        self.adv_pub = (ctx.publisher('/channel/adversary', String, queue_size=1, latch=True)
+                        if self.adv or self.bounds else None)
         ctx.timer(ctx.param('~tick', low=0.0, low_open=True), self.on_tick)
-        ctx.timer(ctx.param('~stats_period', low=0.0, low_open=True), self.on_stats)
+        stats_period = ctx.param('~stats_period', low=0.0, low_open=True)
+        all_links = ctx.param('~stats_all_links_up_to', kind=int, low=1)
+        n = len(self.channel.agents)
+        # Issue 10: a message of all ~N^2 x topics entries per period costs more than the rest of
+        # a 100-agent swarm; in a large one, changed entries only and less often.
+        self.stats_sent = {} if n > all_links else None   # key -> counters last published
+        ctx.timer(stats_period * n / all_links if n > all_links else stats_period, self.on_stats)
 
     def make_wire(self, ctx, agents):
         codec = ctx.param('~codec', kind=str)
@@ -165,9 +172,6 @@ class GlobalSync(object):
             ctx.loginfo('globalsync: wire format codec %s, auth %s', codec, 'on' if use_auth else 'off')
         return Wire(agents, self.classes, codec, use_auth, keys)
 
-    def on_pageranks(self, agent, msg):
-        self.views[agent] = {e.id: float(e.value) for e in msg.data}
-
     def accept(self, d):
         """The receiver's side of a delivery (Channel.accept): '' and d.payload = the message it
         accepts, or the drop cause."""
@@ -178,10 +182,9 @@ class GlobalSync(object):
             msg = self.wire.receive(d.dst, d.topic, d.payload, d.arrival)
         except Rejected as err:
             return err.reason
-        if d.topic == 'taskstatus' and self.authority_mode == 'receiver' and msg.status == 'assigned':
-            own = self.views.get(d.dst, {}).get(msg.sender)
-            msg = copy.deepcopy(msg)
-            msg.authority = own if own is not None and math.isfinite(own) and own >= 0.0 else 0.0
+        if self.bounds:
+            self.bounds.observe(d.dst, d.topic, msg)
+            msg = self.bounds.apply(d.dst, d.topic, msg, self.selfish)
         if self.adv:
             self.adv.observe(d.dst, d.topic, msg)
             if d.src == adv.INTRUDER:
@@ -193,6 +196,8 @@ class GlobalSync(object):
         pa, pb = self.positions.get(a), self.positions.get(b)
         if pa is None or pb is None:
             return math.inf   # no odometry yet: out of contact
+        if len(pa) == 3 == len(pb):   # the sum below written out (the channel's hot path), same result
+            return math.sqrt((pa[0] - pb[0]) ** 2 + (pa[1] - pb[1]) ** 2 + (pa[2] - pb[2]) ** 2)
         return math.sqrt(sum((x - y) ** 2 for x, y in zip(pa, pb)))
 
     def on_odom(self, robot, msg):
@@ -205,6 +210,8 @@ class GlobalSync(object):
                                       % (src, topic, nbytes, self.malformed))
             return
         now = self.ctx.now()
+        if self.bounds and topic == 'task':
+            self.bounds.observe(src, topic, msg)   # the agent that sends a task knows it
         if self.adv:
             msg = self.adv.outgoing(src, topic, msg, now)
             if msg is None:
@@ -244,7 +251,14 @@ class GlobalSync(object):
 
     def on_stats(self, now):
         out = ChannelStats(stamp=stamp(now), malformed=self.malformed)
-        for (src, dst, topic), s in sorted(self.channel.stats.items()):
+        for key, s in sorted(self.channel.stats.items()):
+            if self.stats_sent is not None:
+                # Every event moves one of these (offer, start, drop, delivery).
+                mark = (s.offered_msgs, s.delivered_msgs, s.dropped_msgs, s.queued)
+                if self.stats_sent.get(key) == mark:
+                    continue
+                self.stats_sent[key] = mark
+            src, dst, topic = key
             dist = self.distance(src, dst)
             out.links.append(LinkStats(
                 src=src, dst=dst, topic=topic,
@@ -260,7 +274,8 @@ class GlobalSync(object):
                 distance=dist, bps=self.channel.model.bps(dist)))
         self.stats_pub.publish(out)
         if self.adv_pub is not None:
-            self.adv_pub.publish(String(data=yaml.safe_dump(self.adv.summary(), default_flow_style=True)))
+            summary = dict(self.adv.summary(), **self.bounds.summary()) if self.bounds else self.adv.summary()
+            self.adv_pub.publish(String(data=yaml.safe_dump(summary, default_flow_style=True)))
 
     def diagnostics(self, _now):
         """For swarm_main.diagnostics: bad messages and full-queue drops (loss and range drops

@@ -10,7 +10,8 @@ Publishes:  out/state (StateRelay), out/statestamp (IdStampArray), states (State
   known state, stamps unchanged so a consumer sees its age), reward (IdVal, the sender's reward)
 Parameters (config/state_sync.yaml): ~send_rate, ~statestamp_rate, ~states_rate (Hz sim),
   ~relay_threshold (s), ~reward_k (0.5 < K < 1), ~max_entries, ~stamps_timeout (s: a neighbour
-  whose timestamp list is older is no longer relayed to); agent_name
+  whose timestamp list is older is no longer relayed to), ~states_all_up_to (agents: with more,
+  `states` carries only the states that changed since its last publish); agent_name
 """
 from adaptive_autonomy.msg import IdStampArray, IdVal, StateRelay
 from pagerank_trust.validation import validate_stamps
@@ -28,6 +29,9 @@ class StateMessageManagement(object):
         base, _, self.known = agent_set(ctx)
         nodes = scenario_nodes(ctx)
         self.max_entries = ctx.param('~max_entries', kind=int, low=1)
+        # Issue 10: with more agents than this, `states` carries only the states that changed
+        # (its readers keep the newest stamp per agent; (N+1)^2 copies a second told them nothing).
+        self.changed_only = len(self.known) > ctx.param('~states_all_up_to', kind=int, low=1)
         self.table = StateTable(self.agent, ctx.param('~relay_threshold', low=0.0), ctx.param('~reward_k'),
                                 stamps_timeout=ctx.param('~stamps_timeout', low=0.0, low_open=True))
         self.drops = DropCounter(ctx)
@@ -80,5 +84,5 @@ class StateMessageManagement(object):
             self.out_stamps.publish(stamp_array(self.agent, now, stamps))
 
     def publish_states(self, _now):
-        for state in self.table.states():
+        for state in (self.table.changed_states() if self.changed_only else self.table.states()):
             self.states_pub.publish(state_msg(state))

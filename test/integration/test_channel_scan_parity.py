@@ -1,0 +1,41 @@
+"""Whole batch runs with the event-driven channel and with the old scan of every link
+(test/unit/test_channel_event_driven.py's ScanChannel) record the same bag, message for message
+(issue 10). Test 2 has the unlimited zone below min_dist (transmissions cut short); Test 4 with
+12 AUVs also has the large-swarm /channel/stats form. Needs the built workspace (messages)."""
+import os
+import sys
+
+import pytest
+import rosbag
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, '..', 'unit'))
+sys.path.insert(0, os.path.join(HERE, '..', '..', 'src'))
+
+from swarm_main.batch.cli import scenario_values  # noqa: E402
+from swarm_main.batch.runner import BatchRun  # noqa: E402
+from swarm_main.nodes import globalsync  # noqa: E402
+from test_channel_event_driven import ScanChannel  # noqa: E402
+
+
+def messages(path):
+    with rosbag.Bag(path) as bag:
+        return [(topic, raw[1], t.to_nsec()) for topic, raw, t in bag.read_messages(raw=True)]
+
+
+def record(argv, bag):
+    run = BatchRun(scenario_values(argv + ['bag:=%s' % bag]), bag=bag, screen=open(os.devnull, 'w'))
+    assert run.run() == 0
+    return messages(bag)
+
+
+@pytest.mark.parametrize('argv', [['channel:=test2', 'agents:=4', 'seed:=1', 'duration:=300'],
+                                  ['channel:=test4', 'agents:=12', 'seed:=0', 'duration:=60']])
+def test_event_driven_channel_records_the_bag_of_the_scan(argv, tmp_path, monkeypatch):
+    new = record(argv, str(tmp_path / 'new.bag'))
+    monkeypatch.setattr(globalsync, 'Channel', ScanChannel)
+    old = record(argv, str(tmp_path / 'old.bag'))
+    assert len(new) > 5000
+    stats = [m for m in new if m[0] == '/channel/stats']
+    assert stats and any(m[0].endswith('/in/state') for m in new)
+    assert new == old
