@@ -30,7 +30,7 @@ $(error $(VARIABLE_ERROR))
 endif
 endif
 
-.PHONY: all setup run reproduce sensitivity improved test lint bench clean view replay faults
+.PHONY: all setup run reproduce sensitivity improved test lint bench clean view replay faults wire
 all: run
 
 setup:
@@ -103,7 +103,14 @@ improved: setup
 ## vs RECOVERY, FAULT_SEEDS seeds each (default 20), batch runtime -> results/faults/faults.md.
 FAULT_SEEDS ?= 20
 faults: setup
-	@source build/setup.bash && scripts/faults_table seeds:=0-$$(($(FAULT_SEEDS) - 1)) jobs:=$(JOBS) out:=results/faults
+	@source build/setup.bash && scripts/faults_table seeds:=0-$$(($(FAULT_SEEDS) - 1)) jobs:=$(JOBS) time_limit:=1500 out:=results/faults
+
+## Issue 14's tables: packet sizes of both codecs (also into summary.md), Test 2 ros vs
+## compact+auth, rounding, intruder and selfish agents over WIRE_SEEDS seeds (default 10), batch
+## runtime, one run at a time -> results/wire/tables.md, packets.json (bags kept: a re-run reuses them).
+WIRE_SEEDS ?= 10
+wire: setup
+	@source build/setup.bash && /usr/bin/python3 bench/bench_wire.py --out results/wire --seeds 0-$$(($(WIRE_SEEDS) - 1))
 
 ## Every unit, integration and rostest test; non-zero if any fails.
 test: setup

@@ -15,8 +15,11 @@ Rules (stated in the report too):
 * **Duplicates**: a task completed by more than one robot. Each robot is credited, so the
   per-robot counts sum to the tasks completed plus one per extra completion.
 * **Drops by cause**: the LinkStats fields ``dropped_loss``, ``dropped_range``,
-  ``dropped_queue``. An aggregate is known only when every record in it carries all three and
-  they sum to its ``dropped_msgs`` (bags recorded before the fields existed give None).
+  ``dropped_queue``, and where a run has them (``OPTIONAL_CAUSES``) ``dropped_fault`` (issue 12)
+  and the wire format's ``dropped_bad_tag``, ``dropped_unknown_sender``, ``dropped_replay``,
+  ``dropped_sender_mismatch``, ``dropped_undecodable`` (issue 14: frames a receiver rejected).
+  An aggregate is known only when every record in it carries the first three and all of them
+  sum to its ``dropped_msgs`` (bags recorded before the fields existed give None).
 """
 import math
 import re
@@ -139,7 +142,7 @@ def drop_causes(links):
     """Drops by cause per directed link and per message type, from the last LinkStats per
     (src, dst, topic). Returns {'links': {(src, dst): causes or None}, 'types': {type name:
     causes or None}, 'total': causes or None}; causes = {dropped_loss, dropped_range,
-    dropped_queue}."""
+    dropped_queue} plus each of OPTIONAL_CAUSES that dropped something."""
     per_link, per_type = {}, {}
     for ln in links:
         per_link.setdefault((ln['src'], ln['dst']), []).append(ln)

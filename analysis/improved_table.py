@@ -18,7 +18,7 @@ import sys
 from analysis import stats
 
 REFERENCE = 133.4   # s: centralised min-makespan plan of the default mission (issue 13, CP-SAT)
-CONFIGS = ('faithful', 'arbitration', 'trust', 'battery', 'release', 'autonomy', 'reauction', 'improved', 'improved_autonomy',
+CONFIGS = ('faithful', 'arbitration', 'trust', 'battery', 'release', 'seed', 'autonomy', 'reauction', 'improved', 'improved_autonomy',
            'faithful_recovery', 'improved_recovery', 'lowbatt_faithful', 'lowbatt_battery')
 
 

@@ -324,6 +324,38 @@ def _packet_table(desc, tests):
     return md_table(['message (median over seeds)'] + [t.replace('test', 'Test ') for t in tests] + ['thesis'], rows)
 
 
+# Issue 14: the packet sizes of both codecs, with and without authentication, as `make wire`
+# (bench/bench_wire.py --out results/wire) measured them on Test 2.
+WIRE_PACKETS = os.path.join('wire', 'packets.json')
+_WIRE_TOPICS = (('state', 'State'), ('statestamp', 'Statestamp'), ('TrustTable', 'Trust'), ('bid', 'Bidd'),
+                ('taskstatus', 'Taskstatus'), ('task', 'Task'))
+_WIRE_COLUMNS = ('ros', 'ros+auth', 'compact', 'compact+auth')
+
+
+def wire_packet_table(results):
+    """summary.md's packet table for both codecs (issue 14) from RESULTS/wire/packets.json, or a
+    line saying how to make it."""
+    path = os.path.join(results, WIRE_PACKETS)
+    head = '## Packet size by wire format (issue 14)\n\n'
+    try:
+        with open(path) as f:
+            doc = json.load(f)
+        sizes = doc['mean_bytes']
+    except (OSError, ValueError, KeyError, TypeError):
+        return head + '_No %s: `make wire` measures both codecs (bench/bench_wire.py)._\n' % WIRE_PACKETS
+    rows = []
+    for topic, typ in _WIRE_TOPICS:
+        got = sizes.get(topic) or {}
+        goal = (doc.get('goal') or {}).get(topic)
+        rows.append(['%s [B]' % typ, fmt(THESIS_PACKET_BYTES.get(typ))] + [fmt(got.get(c), 1) for c in _WIRE_COLUMNS]
+                    + ['<= %d' % goal if goal else fmt(None)])
+    return (head + 'Mean bytes per frame as delivered (/channel/stats), Test 2 seed %s, default mission, batch. '
+            'ros = the ROS serialisation (the faithful default, the table above); compact = '
+            'swarm_main.codec; +auth = 2-byte sequence number and 4-byte HMAC tag (swarm_main.auth). '
+            'Goal: the issue\'s budget with tag and sequence number.\n\n' % doc.get('seed')
+            + md_table(['message', 'thesis'] + list(_WIRE_COLUMNS) + ['goal'], rows) + '\n')
+
+
 def _headline(tree, desc, tests):
     def cell(t, k, digits=3):
         d = desc[t][k]
@@ -408,7 +440,7 @@ def summarise(results, out_md=None, out_json=None, figdir=None, tests=TESTS, fro
         box_figure(smp, key, ylabel, os.path.join(figdir, fname), tests, title)
         figures[key] = os.path.relpath(os.path.join(figdir, fname), os.path.dirname(os.path.abspath(out_md)))
     with open(out_md, 'w') as f:
-        f.write(render(tree, smp, desc, rows, figures, tests))
+        f.write(render(tree, smp, desc, rows, figures, tests) + '\n' + wire_packet_table(results))
     doc = {'schema': SCHEMA,
            'stats': {'resamples': stats.RESAMPLES, 'seed': stats.SEED, 'level': stats.LEVEL,
                      'interval': 'percentile bootstrap of the median (of the mean for shares)'},

@@ -1,25 +1,41 @@
 #!/usr/bin/env python3
 """Issue 14's measurements: wire format, authentication, intruder, selfish agents (no asserts).
 
-    python3 bench/bench_wire.py [--out DIR] [--seeds 0-4] [--only packets,test2,rounding,intruder,selfish]
+    python3 bench/bench_wire.py [--out DIR] [--seeds 0-9] [--only packets,test2,rounding,intruder,selfish]
+                                [--no-run]
+    make wire                    (the same with --out results/wire --seeds 0-9)
 
-Runs the batch runner (one process per run, niced, one at a time) on Test 2 and prints markdown
-tables:
+Runs the batch runner on Test 2 (one process per run, niced, one at a time; a run whose bag
+exists in --out is not run again), seed by seed so that an interrupted sweep has as many seeds
+of every row as it got to, then prints markdown tables (also written to DIR/tables.md; the packet
+sizes to DIR/packets.json, which analysis/multiseed.py puts into summary.md):
   packets   mean bytes per frame as delivered (/channel/stats) per topic for codec ros/compact
-            x auth false/true (seed 0, default mission), next to the thesis's sizes and the goals
-  test2     drop rate, mean latency, mission time over seeds: ros/false vs compact/true
+            x auth false/true (first seed, default mission), next to the thesis's sizes and goals
+  test2     drop rate, mean latency, mission time, verified share over seeds: ros/false vs
+            compact/true
   rounding  from the exact (ros) bags: how often float16 bids change a round's winner, uint16
             authority changes a conflict's outcome, 8-bit trust changes a PageRank order
-  intruder  config/faults/intruder.yaml with auth off and on (compact codec, small mission)
-  selfish   each strategy of swarm_main.adversary for robot2 against the same seed without it
+  intruder  config/faults/intruder.yaml with auth off and on (compact codec)
+  selfish   each strategy of swarm_main.adversary for robot2, and each bound (swarm_main.bounds,
+            receiver authority), against the same seed without the selfish agent
+--no-run prints the tables from the bags that exist. Every cell with seeds is mean +- sd over
+the seeds (n given).
 """
 import argparse
+import contextlib
+import io
+import json
+import math
 import os
+import pickle
+import shutil
 import subprocess
 import sys
 import tempfile
+import types
 
 import rosbag
+import rospy
 import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -31,29 +47,62 @@ from swarm_main.codec import AUTH_SCALE, TRUST_SCALE  # noqa: E402
 THESIS = {'state': 83, 'statestamp': 88, 'TrustTable': 30, 'bid': 33, 'taskstatus': 41, 'task': None}
 GOAL = {'state': 40, 'statestamp': 44, 'TrustTable': 15, 'bid': 16, 'taskstatus': 20, 'task': None}
 TOPICS = ('state', 'statestamp', 'TrustTable', 'bid', 'taskstatus', 'task')
-SMALL = os.path.join(PKG, 'config', 'missions', 'small.yaml')
+# No duration:=0: a run ends at scenario.launch's default duration, 600 sim s, so "verified" means
+# verified within 600 s (every mission time measured is below it).
+T2 = ['channel:=test2', 'time_limit:=3000']
+
+MODE = {'plan': False, 'run': True}
+JOBS = []   # (priority, seed, order, name, args) of the runs the tables need and that have no bag yet
 
 
-def run(out, name, args):
+def run(out, name, args, seed=0, prio=1):
+    """The run's results (read from its bag), or None; in the planning pass, note it as a job
+    (run in order of priority, then seed)."""
     bag = os.path.join(out, name, 'run.bag')
-    os.makedirs(os.path.dirname(bag), exist_ok=True)
+    if MODE['plan']:
+        if not os.path.exists(bag) and all(j[3] != name for j in JOBS):
+            JOBS.append((prio, seed, len(JOBS), name, args))
+        return None
     if not os.path.exists(bag):
-        cmd = ['nice', '-n', '10', sys.executable, '-m', 'swarm_main.batch', 'bag:=' + bag] + args
-        with open(os.path.join(os.path.dirname(bag), 'run.log'), 'w') as log:
-            subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=PKG)
-    return read(bag)
+        return None
+    try:
+        r = read(bag)
+    except Exception:   # a bag cut short: no result
+        return None
+    return r if r['stats'] is not None else None
+
+
+def execute(out):
+    """Run the planned jobs, seed by seed (every row's seed 0 first, then seed 1, ...)."""
+    for _, _, _, name, args in sorted(JOBS):
+        d = os.path.join(out, name)
+        os.makedirs(d, exist_ok=True)
+        cmd = ['nice', '-n', '15', sys.executable, '-m', 'swarm_main.batch', 'bag:=' + os.path.join(d, 'run.bag')] + args
+        with open(os.path.join(d, 'run.log'), 'w') as log:
+            status = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=PKG)
+        print('bench_wire: %s status %d' % (name, status), file=sys.stderr)
+        sys.stderr.flush()
+        if status not in (0, 1):   # 1 = mission not verified; anything else: no result, run again next time
+            shutil.rmtree(d, ignore_errors=True)
 
 
 def read(path):
     r = {'stats': None, 'verdict': None, 'adversary': None, 'conflicts': [], 'base_completed': {},
-         'true_completed': {}, 'bids': [], 'trust': [], 'pagerank': {}, 'end': 0.0}
+         'true_completed': {}, 'bids': [], 'trust': [], 'pagerank': {}, 'end': 0.0, 'rewards': {}, 'ages': {}}
+    cache = path + '.read.pickle'
+    if os.path.exists(cache) and os.path.getmtime(cache) >= os.path.getmtime(path):
+        with open(cache, 'rb') as f:
+            return pickle.load(f)
     with rosbag.Bag(path) as bag:
-        for topic, msg, t in bag.read_messages():
+        end = bag.get_end_time()
+        r['end'] = end
+        # the counters are cumulative: the last /channel/stats is the run's total
+        for _, msg, _ in bag.read_messages(topics=['/channel/stats'], start_time=rospy.Time.from_sec(max(0.0, end - 5.0))):
+            r['stats'] = msg
+        wanted = [t for t in bag.get_type_and_topic_info().topics if t != '/channel/stats' and _wanted(t)]
+        for topic, msg, t in bag.read_messages(topics=wanted):
             now = t.to_sec()
-            r['end'] = max(r['end'], now)
-            if topic == '/channel/stats':
-                r['stats'] = msg
-            elif topic == '/channel/adversary':
+            if topic == '/channel/adversary':
                 r['adversary'] = yaml.safe_load(msg.data)
             elif topic == '/BASE/mission_status':
                 r['verdict'] = msg.data
@@ -69,7 +118,37 @@ def read(path):
                 r['trust'].append((now, msg.id, {e.id: e.value for e in msg.data}))
             elif topic.endswith('/MyPagerank'):
                 r['pagerank'].setdefault(topic.split('/')[1], []).append(msg.data)
+            elif topic.endswith('/reward') and topic.count('/') == 2:
+                key = (topic.split('/')[1], msg.id)          # (receiver, rewarded transmitter)
+                r['rewards'][key] = r['rewards'].get(key, 0.0) + msg.value
+            elif topic.endswith('/states') and topic.count('/') == 2 and msg.id != topic.split('/')[1]:
+                key = (topic.split('/')[1], msg.id)          # (observer, whose state): age of its copy
+                acc = r['ages'].setdefault(key, [0.0, 0])
+                acc[0] += now - msg.stamp.to_sec()
+                acc[1] += 1
+    # plain objects (the bag's message classes are generated on the fly and do not pickle)
+    r['stats'] = plain(r['stats'])
+    r['conflicts'] = [plain(c) for c in r['conflicts']]
+    with open(cache, 'wb') as f:
+        pickle.dump(r, f)
     return r
+
+
+def plain(msg):
+    if msg is None or not hasattr(msg, '__slots__'):
+        return msg
+    out = types.SimpleNamespace()
+    for k in msg.__slots__:
+        v = getattr(msg, k)
+        setattr(out, k, [plain(x) for x in v] if isinstance(v, list) else plain(v))
+    return out
+
+
+def _wanted(topic):
+    return (topic in ('/channel/adversary', '/BASE/mission_status', '/BASE/in/taskstatus')
+            or topic.endswith(('/conflict', '/out/TrustTable', '/MyPagerank'))
+            or (topic.startswith('/robot') and topic.endswith(('/completed', '/bid')))
+            or (topic.count('/') == 2 and topic.endswith(('/reward', '/states'))))
 
 
 def mission_time(r):
@@ -115,45 +194,64 @@ def mean(xs):
     return sum(xs) / len(xs) if xs else None
 
 
+def sd(xs):
+    xs = [x for x in xs if x is not None]
+    if len(xs) < 2:
+        return None
+    m = sum(xs) / len(xs)
+    return math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1))
+
+
 def fmt(x, f='%.1f'):
     return '-' if x is None else f % x
 
 
+def ms(xs, f='%.1f'):
+    """'mean +- sd' of the values that are not None."""
+    m, d = mean(xs), sd(xs)
+    return '-' if m is None else (f % m) + ('' if d is None else ' +- ' + (f % d))
+
+
 # -- tables ----------------------------------------------------------------------------------------
+
+def wire_run(out, codec, auth, s, extra=(), prio=0):
+    return run(out, 'test2_%s_%s_%d' % (codec, auth, s), T2 + ['seed:=%d' % s, 'codec:=' + codec, 'auth:=' + auth]
+               + list(extra), s, prio)
+
 
 def packets(out, seeds):
     configs = [('ros', 'false'), ('ros', 'true'), ('compact', 'false'), ('compact', 'true')]
-    res = {c: run(out, 'packets_%s_%s' % c, ['channel:=test2', 'seed:=%d' % seeds[0], 'codec:=' + c[0],
-                                             'auth:=' + c[1], 'time_limit:=3000']) for c in configs}
+    res = {c: wire_run(out, c[0], c[1], seeds[0]) for c in configs}
     print('\n### Packet sizes (B per frame as delivered, Test 2 seed %d, default mission)\n' % seeds[0])
     print('| topic | thesis | ros | ros+auth | compact | compact+auth | goal |')
     print('|---|---|---|---|---|---|---|')
+    table = {}
     for t in TOPICS:
         cells = []
         for c in configs:
-            row = per_topic(res[c]['stats']).get(t)
-            cells.append(fmt(row[1] / row[0] if row and row[0] else None))
+            row = per_topic(res[c]['stats']).get(t) if res[c] else None
+            v = row[1] / row[0] if row and row[0] else None
+            table.setdefault(t, {})['%s%s' % (c[0], '+auth' if c[1] == 'true' else '')] = v
+            cells.append(fmt(v))
         print('| %s | %s | %s | %s |' % (t, THESIS[t] or '-', ' | '.join(cells), ('<= %d' % GOAL[t]) if GOAL[t] else '-'))
+    if not MODE['plan'] and all(res.values()):
+        with open(os.path.join(out, 'packets.json'), 'w') as f:
+            json.dump({'seed': seeds[0], 'test': 'test2', 'mean_bytes': table, 'thesis': THESIS, 'goal': GOAL}, f,
+                      indent=1, sort_keys=True)
     return res
 
 
 def test2(out, seeds):
-    print('\n### Test 2 over seeds %s (default mission, 3 AUVs + BASE)\n' % ','.join(map(str, seeds)))
-    print('| wire | seed | drop rate | mean latency (s) | mission time (s) | offered kB |')
-    print('|---|---|---|---|---|---|')
-    agg = {}
+    print('\n### Test 2, ros vs compact+auth (default mission, 3 AUVs + BASE, batch)\n')
+    print('| wire | seeds | drop rate | mean latency (s) | mission time (s) | verified | offered kB |')
+    print('|---|---|---|---|---|---|---|')
     for codec, auth in (('ros', 'false'), ('compact', 'true')):
-        for s in seeds:
-            r = run(out, 'test2_%s_%s_%d' % (codec, auth, s), ['channel:=test2', 'seed:=%d' % s, 'codec:=' + codec,
-                                                               'auth:=' + auth, 'time_limit:=3000'])
-            m = summary(r)
-            agg.setdefault((codec, auth), []).append(m)
-            print('| %s auth %s | %d | %s | %s | %s | %s |' % (codec, auth, s, fmt(m['drop'], '%.3f'),
-                  fmt(m['latency'], '%.2f'), fmt(m['time']), fmt(m['bytes'] / 1000.0)))
-    for k, ms in agg.items():
-        print('| **%s auth %s mean** | | %s | %s | %s | %s |' % (k[0], k[1], fmt(mean(m['drop'] for m in ms), '%.3f'),
-              fmt(mean(m['latency'] for m in ms), '%.2f'), fmt(mean(m['time'] for m in ms)),
-              fmt(mean(m['bytes'] for m in ms) / 1000.0)))
+        rs = [r for r in (wire_run(out, codec, auth, s) for s in seeds) if r is not None]
+        m = [summary(r) for r in rs]
+        print('| %s auth %s | %d | %s | %s | %s | %d/%d | %s |' % (
+            codec, auth, len(rs), ms([x['drop'] for x in m], '%.3f'), ms([x['latency'] for x in m], '%.2f'),
+            ms([x['time'] for x in m]), sum(1 for x in m if x['time'] is not None), len(rs),
+            ms([x['bytes'] / 1000.0 for x in m], '%.0f')))
 
 
 def half(x):
@@ -180,7 +278,9 @@ def rounding(out, seeds):
     pr_snap = pr_flips = pr_far = sat = nvals = 0
     pr_err = 0.0
     for s in seeds:
-        r = run(out, 'test2_ros_false_%d' % s, ['channel:=test2', 'seed:=%d' % s, 'time_limit:=3000'])
+        r = run(out, 'test2_ros_false_%d' % s, T2 + ['seed:=%d' % s, 'codec:=ros', 'auth:=false'], s)
+        if r is None:
+            continue
         groups = {}
         for task, rnd, sender, value in r['bids']:
             groups.setdefault((task, rnd), {})[sender] = value   # the last bid of a bidder counts
@@ -247,90 +347,204 @@ def forged_wins(r, authority=1.0):
 
 def intruder(out, seeds):
     print('\n### Intruder (config/faults/intruder.yaml, Test 2, default mission, compact codec)\n')
-    print('Frames counted per reception (a broadcast reaches up to 4 agents).\n')
-    print('| auth | seed | forged sent | forged accepted | replays sent | replays accepted | intruder frames dropped '
-          'bad_tag / unknown_sender / replay | genuine frames dropped as replay | verdict | mission time (s) | '
+    print('Frames counted per reception (a broadcast reaches up to 4 agents); mean +- sd over the seeds.\n')
+    print('| auth | seeds | forged sent | forged accepted | replays sent | replays accepted | intruder frames dropped '
+          'bad_tag / unknown_sender / replay | genuine frames dropped as replay | verified | mission time (s) | '
           'tasks BASE took as done before any robot | conflicts won with authority 1.0 |')
     print('|---|---|---|---|---|---|---|---|---|---|---|---|')
     fault = os.path.join(PKG, 'config', 'faults', 'intruder.yaml')
     for auth in ('false', 'true'):
-        for s in seeds[:3]:
-            r = run(out, 'intruder_%s_%d' % (auth, s), ['channel:=test2', 'seed:=%d' % s, 'codec:=compact', 'auth:=' + auth,
-                                                         'faults:=' + fault, 'time_limit:=3000'])
+        rows = []
+        for s in seeds:
+            r = run(out, 'intruder_%s_%d' % (auth, s), T2 + ['seed:=%d' % s, 'codec:=compact', 'auth:=' + auth,
+                                                             'faults:=' + fault], s, 0)
+            if r is None:
+                continue
             a = r['adversary'] or {}
             links = r['stats'].links
-            bad = sum(ln.dropped_bad_tag for ln in links if ln.src == 'intruder')
-            unk = sum(ln.dropped_unknown_sender for ln in links if ln.src == 'intruder')
-            rep = sum(ln.dropped_replay for ln in links if ln.src == 'intruder')
-            genuine = sum(ln.dropped_replay for ln in links if ln.src != 'intruder')
-            print('| %s | %d | %s | %s | %s | %s | %d / %d / %d | %d | %s | %s | %d | %d |' % (
-                auth, s, a.get('intruder_sent', {}).get('forged'), a.get('intruder_accepted', {}).get('forged'),
-                a.get('intruder_sent', {}).get('replay'), a.get('intruder_accepted', {}).get('replay'),
-                bad, unk, rep, genuine, (r['verdict'] or 'none').split(':')[0], fmt(mission_time(r)),
-                wrong_tasks(r), forged_wins(r)))
+            rows.append({'fs': a.get('intruder_sent', {}).get('forged'), 'fa': a.get('intruder_accepted', {}).get('forged'),
+                         'rs': a.get('intruder_sent', {}).get('replay'), 'ra': a.get('intruder_accepted', {}).get('replay'),
+                         'bad': sum(ln.dropped_bad_tag for ln in links if ln.src == 'intruder'),
+                         'unk': sum(ln.dropped_unknown_sender for ln in links if ln.src == 'intruder'),
+                         'rep': sum(ln.dropped_replay for ln in links if ln.src == 'intruder'),
+                         'gen': sum(ln.dropped_replay for ln in links if ln.src != 'intruder'),
+                         'time': mission_time(r), 'wrong': wrong_tasks(r), 'wins': forged_wins(r)})
+        col = lambda k, f='%.0f': ms([x[k] for x in rows], f)   # noqa: E731
+        print('| %s | %d | %s | %s | %s | %s | %s / %s / %s | %s | %d/%d | %s | %s | %s |' % (
+            auth, len(rows), col('fs'), col('fa'), col('rs'), col('ra'), col('bad'), col('unk'), col('rep'), col('gen'),
+            sum(1 for x in rows if x['time'] is not None), len(rows), col('time', '%.1f'), col('wrong', '%.1f'),
+            col('wins', '%.1f')))
+
+
+# -- selfish agents ------------------------------------------------------------------------------
+
+SELFISH = 'robot2'
+RIVALS = ('robot1', 'robot3')
+RECEIVER = os.path.join(PKG, 'config', 'options', 'receiver_authority.yaml')
+# variant -> (extra batch args of the run with and without the selfish agent, label)
+VARIANTS = {
+    'faithful': ([], 'faithful'),
+    'recv': (['mode:=' + RECEIVER], 'faithful + receiver authority (authority node)'),
+    'trustcap': (['set:=/globalsync/trust_cap=0.5'], 'faithful + trust cap 0.5'),
+    'bidcap': (['set:=/globalsync/bid_cap=true'], 'faithful + bid cap'),
+    'improved': (['mode:=improved'], 'improved (bid first)'),
+    'improved_bidcap': (['mode:=improved', 'set:=/globalsync/bid_cap=true'], 'improved + bid cap'),
+}
+# (thesis item, strategy, extra fault keys, variant, what bounds it), in priority order; the last
+# three run only after the others have all their seeds (LOW)
+LOW = 3
+ROWS = [
+    ('(d)', 'claim', {}, 'faithful', 'receiver authority (next row)'),
+    ('(d)', 'claim', {}, 'recv', 'the receiver computes the authority itself'),
+    ('(e)', 'inflate', {}, 'faithful', 'bid cap (next row)'),
+    ('(e)', 'inflate', {}, 'bidcap', 'receivers cap a bid at value / distance'),
+    ('(c)', 'reciprocity', {'colluder': 'robot3'}, 'faithful', 'trust cap (next row)'),
+    ('(c)', 'reciprocity', {'colluder': 'robot3'}, 'trustcap', 'no share above 0.5 of a table'),
+    ('(a)', 'preempt', {}, 'faithful', '-'),
+    ('(b)', 'withhold', {}, 'faithful', 'the other agents relay the same frames'),
+    ('(a)+(b) thesis', 'preempt', {'spare': True}, 'faithful', '-'),
+    ('(e)', 'inflate', {}, 'improved', 'bid cap (next row)'),
+    ('(e)', 'inflate', {}, 'improved_bidcap', 'receivers cap a bid at -(distance)'),
+]
+
+
+def variant_args(out, variant):
+    return T2 + VARIANTS[variant][0]
+
+
+def fault_file(out, strategy, extra):
+    name = 'selfish_%s%s.yaml' % (strategy, '_spare' if extra.get('spare') else '')
+    entries = [dict({'selfish': SELFISH, 'strategy': strategy, 'from': 0}, **extra)]
+    if strategy == 'reciprocity':
+        entries.append({'selfish': 'robot3', 'strategy': strategy, 'from': 0, 'colluder': SELFISH})
+    path = os.path.join(out, 'faults', name)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, 'w') as f:
+        yaml.safe_dump({'faults': entries}, f)
+    return path, name[:-5]
+
+
+def base_run(out, variant, s, prio=1):
+    common = ['seed:=%d' % s, 'codec:=compact', 'auth:=true']
+    if variant == 'faithful':
+        return wire_run(out, 'compact', 'true', s)
+    return run(out, 'base_%s_%d' % (variant, s), variant_args(out, variant) + common, s, prio)
+
+
+def selfish_metrics(r):
+    pr = r['pagerank']
+    return {'pr': mean(pr.get(SELFISH, [])), 'rivals': mean([mean(pr.get(a, [])) for a in RIVALS]),
+            'won': sum(1 for c in r['conflicts'] if c.winner_decider == SELFISH),
+            'lost': sum(1 for c in r['conflicts'] if c.loser_decider == SELFISH),
+            'tasks': sum(1 for _, who in r['true_completed'].values() if who == SELFISH),
+            'time': mission_time(r), 'share': reward_share(r), 'age': victims_age(r)}
+
+
+def reward_share(r):
+    """robot2's share of the state rewards (7.3.1: the source of trust) the other agents give."""
+    total = sum(v for (by, _), v in r['rewards'].items() if by != SELFISH)
+    return sum(v for (by, who), v in r['rewards'].items() if by != SELFISH and who == SELFISH) / total if total else None
+
+
+def victims_age(r):
+    """Mean age (s) of the states the other agents hold of each other (not of robot2): what
+    robot2 withholding relays would make older."""
+    acc = [v for (obs, who), v in r['ages'].items() if SELFISH not in (obs, who)]
+    n = sum(v[1] for v in acc)
+    return sum(v[0] for v in acc) / n if n else None
 
 
 def selfish(out, seeds):
-    print('\n### Selfish robot2 (Test 2, default mission, compact codec, auth on; mean over seeds %s)\n'
-          % ','.join(map(str, seeds[:2])))
-    print('Conflict records (one per agent whose table changed); "won"/"lost": robot2 was the winning / '
-          'overturned decider. Each cell: without -> with the selfish robot2, same seeds.\n')
-    print('| strategy | rule | robot2 mean PageRank | conflicts won by robot2 | conflicts lost by robot2 | '
-          'tasks completed by robot2 | mission time (s) | frames altered / withheld |')
-    print('|---|---|---|---|---|---|---|---|')
-    tmp = tempfile.mkdtemp(prefix='bench_wire_')
-    receiver = os.path.join(tmp, 'test2_receiver.yaml')
-    with open(os.path.join(PKG, 'config', 'channels', 'test2.yaml')) as f:
-        chan = yaml.safe_load(f)
-    chan['authority'] = 'receiver'
-    with open(receiver, 'w') as f:
-        yaml.safe_dump(chan, f)
-    cases = [('claim', {}, 'faithful', 'test2'), ('claim', {}, 'faithful (receiver authority)', receiver),
-             ('inflate', {}, 'faithful', 'test2'), ('inflate', {}, 'improved (bid first)', 'test2'),
-             ('reciprocity', {'colluder': 'robot3'}, 'faithful', 'test2'), ('withhold', {}, 'faithful', 'test2')]
-    for strategy, extra, rule, channel in cases:
-        mode = 'improved' if rule.startswith('improved') else 'faithful'
-        entries = [dict({'selfish': 'robot2', 'strategy': strategy, 'from': 0}, **extra)]
-        if strategy == 'reciprocity':
-            entries.append({'selfish': 'robot3', 'strategy': strategy, 'from': 0, 'colluder': 'robot2'})
-        path = os.path.join(tmp, 'selfish_%s.yaml' % strategy)
-        with open(path, 'w') as f:
-            yaml.safe_dump({'faults': entries}, f)
-        acc = {k: [] for k in ('pr0', 'pr1', 'c0', 'c1', 'l0', 'l1', 't0', 't1', 'm0', 'm1', 'alt', 'wh')}
-        tag = '%s_%s' % (mode, 'recv' if channel == receiver else 'claim')
-        for s in seeds[:2]:
-            common = ['channel:=' + channel, 'seed:=%d' % s, 'codec:=compact', 'auth:=true', 'mode:=' + mode,
-                      'time_limit:=3000']
-            base = run(out, 'selfish_base_%s_%d' % (tag, s), common)
-            sel = run(out, 'selfish_%s_%s_%d' % (strategy, tag, s), common + ['faults:=' + path])
-            for key, r in (('0', base), ('1', sel)):
-                acc['pr' + key].append(mean(r['pagerank'].get('robot2', [])))
-                acc['c' + key].append(sum(1 for c in r['conflicts'] if c.winner_decider == 'robot2'))
-                acc['l' + key].append(sum(1 for c in r['conflicts'] if c.loser_decider == 'robot2'))
-                acc['t' + key].append(sum(1 for _, who in r['true_completed'].values() if who == 'robot2'))
-                acc['m' + key].append(mission_time(r))
+    print('\n### Selfish robot2 (Test 2, default mission, compact codec, auth on, batch)\n')
+    print('Each cell: mean without -> mean with the selfish robot2 on the same seeds, and the mean +- sd of the '
+          'per-seed change. PageRank is each robot\'s own MyPagerank averaged over the run; conflict records '
+          'count one per agent whose table changed ("won"/"lost": robot2 was the winning / overturned decider); '
+          'tasks = tasks robot2 completed.\n')
+    print('| 9.5.1 | strategy | rule / bound | seeds | robot2 PageRank | rivals\' PageRank | robot2 share of rewards | '
+          'age of the others\' states (s) | conflicts won | conflicts lost | tasks by robot2 | mission time (s) | '
+          'verified | frames altered / withheld | bound hits (honest) | what bounds it |')
+    print('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+    for k, (item, strategy, extra, variant, bound) in enumerate(ROWS):
+        prio = 2 if k >= len(ROWS) - LOW else 1
+        path, fname = fault_file(out, strategy, extra)
+        pairs, alt, wh, hits, honest = [], [], [], [], []
+        for s in seeds:
+            base = base_run(out, variant, s, prio)
+            sel = run(out, '%s_%s_%d' % (fname, variant, s), variant_args(out, variant)
+                      + ['seed:=%d' % s, 'codec:=compact', 'auth:=true', 'faults:=' + path], s, prio)
+            if base is None or sel is None:
+                continue
+            pairs.append((selfish_metrics(base), selfish_metrics(sel)))
             a = sel['adversary'] or {}
-            acc['alt'].append(a.get('selfish_altered', 0))
-            acc['wh'].append(a.get('selfish_withheld', 0))
-        print('| %s | %s | %s -> %s | %s -> %s | %s -> %s | %s -> %s | %s -> %s | %s / %s |' % (
-            strategy, rule, fmt(mean(acc['pr0']), '%.3f'), fmt(mean(acc['pr1']), '%.3f'),
-            fmt(mean(acc['c0'])), fmt(mean(acc['c1'])), fmt(mean(acc['l0'])), fmt(mean(acc['l1'])), fmt(mean(acc['t0'])), fmt(mean(acc['t1'])),
-            fmt(mean(acc['m0'])), fmt(mean(acc['m1'])), fmt(mean(acc['alt']), '%.0f'), fmt(mean(acc['wh']), '%.0f')))
+            alt.append(a.get('selfish_altered', 0))
+            wh.append(a.get('selfish_withheld', 0))
+            hits.append(a.get('trust_capped', 0) + a.get('bids_capped', 0))
+            honest.append(a.get('trust_capped_honest', 0) + a.get('bids_capped_honest', 0))
+
+        def cell(k, f='%.1f'):
+            b, w = [p[0][k] for p in pairs], [p[1][k] for p in pairs]
+            d = [y - x for x, y in zip(b, w) if x is not None and y is not None]
+            return '%s -> %s (%s)' % (fmt(mean(b), f), fmt(mean(w), f), ms(d, f))
+        verified = '%d/%d' % (sum(1 for p in pairs if p[1]['time'] is not None), len(pairs))
+        print('| %s | %s%s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s (%s) | %s |' % (
+            item, strategy, ' spare' if extra.get('spare') else '', VARIANTS[variant][1], len(pairs),
+            cell('pr', '%.3f'), cell('rivals', '%.3f'), cell('share', '%.3f'), cell('age', '%.2f'),
+            cell('won'), cell('lost'), cell('tasks'), cell('time'),
+            verified, fmt(mean(alt), '%.0f'), fmt(mean(wh), '%.0f'), fmt(mean(hits), '%.0f'), fmt(mean(honest), '%.0f'),
+            bound))
+    # the bid cap without a selfish agent: does it touch honest bids?
+    print('\nThe bid cap without a selfish agent (same seeds): the same run as without the cap?\n')
+    print('| seed | no selfish, bid cap: mission time (s) | no selfish, no cap | same run? |')
+    print('|---|---|---|---|')
+    for s in seeds:
+        cap, plain = base_run(out, 'bidcap', s), base_run(out, 'faithful', s)
+        if cap is None or plain is None:
+            continue
+        print('| %d | %s | %s | %s |' % (s, fmt(mission_time(cap)), fmt(mission_time(plain)),
+                                         'yes' if same_run(cap, plain) else 'no'))
+
+
+def same_run(a, b):
+    """Same verdict, conflicts and completions (what the tables count)."""
+    key = lambda r: (r['verdict'], [(c.task, c.winner_decider, c.loser_decider) for c in r['conflicts']],   # noqa: E731
+                     sorted(r['true_completed'].items()))
+    return key(a) == key(b)
+
+
+PARTS = {'packets': packets, 'test2': test2, 'rounding': rounding, 'intruder': intruder, 'selfish': selfish}
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     p.add_argument('--out', default=os.path.join(tempfile.gettempdir(), 'bench_wire'))
-    p.add_argument('--seeds', default='0-4')
+    p.add_argument('--seeds', default='0-9')
     p.add_argument('--only', default='packets,test2,rounding,intruder,selfish')
+    p.add_argument('--no-run', action='store_true', help='only print the tables of the bags that exist')
     a = p.parse_args()
     from swarm_main.batch.cli import parse_seeds
     seeds = parse_seeds(a.seeds)
+    parts = [x for x in a.only.split(',') if x]
+    unknown = [x for x in parts if x not in PARTS]
+    if unknown:
+        p.error('--only: unknown part %r (valid: %s)' % (unknown[0], ','.join(PARTS)))
     os.makedirs(a.out, exist_ok=True)
-    print('bench_wire: runs in %s (kept; delete it to re-run)' % a.out)
-    for part in a.only.split(','):
-        {'packets': packets, 'test2': test2, 'rounding': rounding, 'intruder': intruder, 'selfish': selfish}[part](a.out, seeds)
-    sys.stdout.flush()
+    if not a.no_run:
+        MODE['plan'] = True
+        with contextlib.redirect_stdout(io.StringIO()):
+            for part in parts:
+                PARTS[part](a.out, seeds)
+        MODE['plan'] = False
+        print('bench_wire: %d runs to do in %s (bags kept; delete one to run it again)' % (len(JOBS), a.out),
+              file=sys.stderr)
+        execute(a.out)
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text):
+        print('## Issue 14 measurements (bench/bench_wire.py --seeds %s)' % a.seeds)
+        for part in parts:
+            PARTS[part](a.out, seeds)
+    sys.stdout.write(text.getvalue())
+    with open(os.path.join(a.out, 'tables.md'), 'w') as f:
+        f.write(text.getvalue())
 
 
 if __name__ == '__main__':

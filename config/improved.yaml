@@ -3,12 +3,16 @@
 # same name that a node reads from config/mission.yaml or trust.yaml (swarm_main.modes.option).
 # Keys not listed keep their faithful value. Measured choice: see the report of issue 13.
 arbitration: bid            # authority: same total order on every agent, best bid first (not PageRank)
-bid_rule: makespan          # bidding: bid = -(own route length with the task inserted), min-max
+bid_rule: finish_time       # bidding: bid = -(time own route would end with the task inserted), min-max;
+                            # finish times, unlike route lengths, compare across bid times (report3_13)
 award: self_claim          # auction: each robot claims at most one task per round for itself (CBBA-like)
 release_per_round: 0        # taskfeed: release every simple task at the first round
 task_rate: 2.0              # taskfeed: Task messages per second (24 tasks reach the swarm sooner)
 bid_period: 4.0             # biddingstate: s, bidding phase of a round
 auction_period: 1.0         # biddingstate: s, auction phase of a round
 contact_fade: 10.0          # trust: s, trust fades to 0 over this long after the contact timeout
+seed_plan: 30.0             # auction: BASE pre-assigns its market (central min-max insertion) while it holds
+                            # a state <= 30 s old of every robot; robots claim a task only after 30 s on
+                            # their market, so the seed normally reaches them first (Test 2: 0 duplicates)
 reauction: false            # auction: no re-auction; most wrong winners left (8.4 counting) were tasks
                             # re-auctioned after a conflict, and self_claim rounds balance the load

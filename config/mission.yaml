@@ -22,7 +22,9 @@ plan_rate: 1.0          # plan, plan_utility, task_utility republished; late mar
 max_tasks: 4096         # most tasks an agent keeps from Task / TaskStatus messages
 bid_rule: utility       # utility: U(plan with task) - U(plan without), greedy plan (thesis 7.5, 7.6.1);
                         # makespan (issue 13): -(own route length with the task inserted at its
-                        # cheapest place), route = nearest neighbour + 2-opt (task_allocation.routing)
+                        # cheapest place), route = nearest neighbour + 2-opt (task_allocation.routing);
+                        # finish_time (issue 13): the same as the finish time -(now + length / bid_speed)
+bid_speed: 0.5          # m/s: the speed bid_rule finish_time assumes (config/simulator.yaml max_speed)
 claim_hold: 0.0         # s: 0 = thesis; > 0 (issue 13): a task decided for this robot is executed only
                         # this long after its decision, so a better competing claim can still arrive
 
@@ -34,6 +36,9 @@ award: per_task         # per_task: every task goes to its best bid (thesis B.2.
                         # (issue 13): per round at most one new task per robot, best bid first
 claim_contact: 0.0      # s: 0 = off (thesis); > 0 (issue 13, adaptive autonomy, award self_claim): a
                         # robot that has not heard every other robot for this long claims no new task
+seed_plan: 0.0          # s: 0 = off (thesis); > 0 (issue 13, BASE pre-assignment): while BASE holds a state
+                        # of every robot this fresh it allocates its market centrally (min-max insertion),
+                        # and an auction decides a task only after it has been on its market this long
 reauction: true         # true: re-auction when a bid beats CostToSell (thesis B.2.6); false (issue 13): never
 
 # --- authority (every agent)
@@ -42,6 +47,13 @@ recent_count: 3         # every second re-send: one of the 3 tasks that changed 
 allow_self_refresh: true  # a decider may refresh its own decision (authority.DecisionTable)
 arbitration: authority  # authority: higher PageRank overturns (thesis 7.4); bid (issue 13): one
                         # total order on every agent, higher bid first (authority.order_key)
+equal_authority: keep   # a tie in authority: keep = the standing decision stays (thesis 7.4: only
+                        # a higher authority alters it); it can split the tables for ever (Test 4
+                        # seed 2). Options: bid = the higher bid, then the decider whose name
+                        # sorts first; decider = the name alone (authority.py)
+authority: claimed      # claimed (thesis): a received decision keeps the authority its decider claims;
+                        # receiver (issue 14): this agent's own PageRank of the decider replaces it,
+                        # which bounds a selfish agent's claim (report3_14; config/options/receiver_authority.yaml)
 owner_timeout: 90.0     # recovery:=true (issue 12): s without a state of a task's owner before an
                         # agent releases the owner's unfinished tasks. States go out at 1 Hz, but a
                         # live robot out of range is silent for long: up to 67 s in no-fault Test 4

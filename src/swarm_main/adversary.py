@@ -13,16 +13,24 @@ rewrite what a selfish agent's modem sends. Deterministic: no clock, no unseeded
     claims a roster sender (its tag is a guess: ``bad_tag``) or, every second time, its own
     index outside the roster (``unknown_sender``); a replay carries an old sequence number
     (``replay``). With auth off every decodable frame is accepted.
-``{selfish: AGENT, strategy: S, from: T[, to: T2][, factor: F][, colluder: AGENT2]}``
+``{selfish: AGENT, strategy: S, from: T[, to: T2][, factor: F][, colluder: AGENT2][, spare: B]}``
     A roster member that plays for authority inside its own authenticated frames (thesis 9.5.1):
     ``claim`` (d): its decisions claim authority ``factor`` (default 1.0) instead of its PageRank;
     ``inflate`` (e): its bids are multiplied by ``factor`` (default 3; a negative bid, the
     improved mode's makespan bid, is divided by it);
     ``reciprocity`` (c): it moves the share ``factor`` (default 0.5) of the trust it gives to the
     ``colluder`` (who, listed as selfish too, does the same back);
-    ``withhold`` (b): it does not relay states, decisions or bids that originate from agents
-    whose latest trust table gives it less than their mean trust.
-    Strategy (a) of 9.5.1 (relay first what reduces others' trust) is not implemented.
+    ``withhold`` (b, as the issue words it): it does not relay states, decisions or bids that
+    originate from agents whose latest trust table gives it less than their mean trust;
+    ``preempt`` (a): relay first the information that reduces the trust of others. Trust here is
+    the sum of rewards a receiver gives the transmitter of each state, more the newer the state
+    is than what the receiver knew (7.3.1). So a rival's next own state earns it less the
+    fresher the receivers' copy of it already is: the selfish agent spends the share ``factor``
+    (default 0.5) of its out/state frames on relaying the newest state it holds of another
+    agent that it has not relayed yet (the newest first), taking that reward itself. With
+    ``spare: true`` (the thesis's (b): "selectively fail to relay the same information if it
+    hurts another agent that gives a lot of incoming trust") it skips agents whose latest
+    trust table gives it at least their mean trust.
 
 ``Adversaries(schedule, wire, roster)`` is globalsync's handle: ``outgoing`` (a selfish agent's
 message before it is framed), ``observe`` (what a selfish agent receives), ``capture`` (frames
@@ -36,7 +44,7 @@ from swarm_main.convert import stamp
 from swarm_main.faults import Fault, FaultError, agent, interval, keys, register
 
 INTRUDER = 'intruder'
-STRATEGIES = {'claim': 1.0, 'inflate': 3.0, 'reciprocity': 0.5, 'withhold': 0.0}
+STRATEGIES = {'claim': 1.0, 'inflate': 3.0, 'reciprocity': 0.5, 'withhold': 0.0, 'preempt': 0.5}
 
 
 class Intruder(Fault):
@@ -50,9 +58,11 @@ class Intruder(Fault):
 class Selfish(Fault):
     kind = 'selfish'
 
-    def __init__(self, name, strategy, start, end, factor, colluder):
+    def __init__(self, name, strategy, start, end, factor, colluder, spare=False):
         Fault.__init__(self, '%s %s' % (name, strategy), start, end)
         self.agent, self.strategy, self.factor, self.colluder = name, strategy, factor, colluder
+        self.spare = spare
+        self.frames = 0   # out/state frames seen (preempt)
 
 
 def _positive(entry, key, default):
@@ -74,7 +84,7 @@ def parse_intruder(entry, agents):
 
 
 def parse_selfish(entry, agents):
-    keys(entry, ('selfish', 'strategy', 'from', 'to', 'factor', 'colluder'))
+    keys(entry, ('selfish', 'strategy', 'from', 'to', 'factor', 'colluder', 'spare'))
     name = agent(entry['selfish'], agents)
     strategy = entry.get('strategy')
     if strategy not in STRATEGIES:
@@ -88,13 +98,18 @@ def parse_selfish(entry, agents):
             raise FaultError('colluder must be another agent than %s' % name)
         if factor > 1.0:
             raise FaultError("'factor' of reciprocity is a share in (0, 1], got %r" % factor)
-    return Selfish(name, strategy, start, end, factor, colluder)
+    if strategy == 'preempt' and factor > 1.0:
+        raise FaultError("'factor' of preempt is a share of frames in (0, 1], got %r" % factor)
+    spare = entry.get('spare', False)
+    if not isinstance(spare, bool) or (spare and strategy != 'preempt'):
+        raise FaultError("'spare' is true or false, for strategy preempt only, got %r" % (spare,))
+    return Selfish(name, strategy, start, end, factor, colluder, spare)
 
 
 register('intruder', parse_intruder, '{intruder: [X, Y, Z], from: T[, to: T2][, period: P][, replay_delay: D]}: '
          'a transmitter outside the roster forges and replays TaskStatus and TrustTable frames')
-register('selfish', parse_selfish, '{selfish: AGENT, strategy: claim|inflate|reciprocity|withhold, from: T'
-         '[, to: T2][, factor: F][, colluder: AGENT2]}: a roster member that plays for authority')
+register('selfish', parse_selfish, '{selfish: AGENT, strategy: claim|inflate|reciprocity|withhold|preempt, from: T'
+         '[, to: T2][, factor: F][, colluder: AGENT2][, spare: B]}: a roster member that plays for authority')
 
 
 class Adversaries(object):
@@ -116,6 +131,9 @@ class Adversaries(object):
         self.altered = 0
         self.withheld = 0
         self.trust_seen = {}       # (selfish agent, truster) -> (value for the selfish agent, mean)
+        self.states_seen = {}      # (selfish agent, originator) -> newest StateRelay it received
+        self.preempted = {}        # (selfish agent, originator) -> stamp of the last state it relayed
+        self.preempts = 0
 
     def __bool__(self):
         return bool(self.intruders or self.selfish)
@@ -176,9 +194,42 @@ class Adversaries(object):
             return None
         return msg
 
+    def _preempt(self, f, topic, msg):
+        if topic != 'state':
+            return msg
+        f.frames += 1
+        if int(f.frames * f.factor) == int((f.frames - 1) * f.factor):
+            return msg
+        best = None
+        for (owner, who), state in sorted(self.states_seen.items()):
+            last = self.preempted.get((owner, who))
+            if owner != f.agent or who == f.agent or (last is not None and state.stamp <= last):
+                continue
+            if f.spare:
+                seen = self.trust_seen.get((f.agent, who))
+                if seen is not None and seen[0] >= seen[1]:
+                    continue
+            if best is None or state.stamp > best.stamp:
+                best = state
+        if best is None:
+            return msg
+        self.preempted[(f.agent, best.id)] = best.stamp
+        self.preempts += 1
+        out = copy.deepcopy(best)
+        out.sender = f.agent
+        return out
+
     def observe(self, dst, topic, msg):
-        """A message delivered to ``dst`` (a selfish agent learns who trusts it how much)."""
-        if topic != 'TrustTable' or not any(f.agent == dst for f in self.selfish):
+        """A message delivered to ``dst`` (a selfish agent learns who trusts it how much, and
+        keeps the newest state of each agent it hears)."""
+        if not any(f.agent == dst for f in self.selfish):
+            return
+        if topic == 'state':
+            old = self.states_seen.get((dst, msg.id))
+            if old is None or msg.stamp > old.stamp:
+                self.states_seen[(dst, msg.id)] = msg
+            return
+        if topic != 'TrustTable':
             return
         values = [e.value for e in msg.data]
         mine = [e.value for e in msg.data if e.id == dst]
@@ -261,4 +312,4 @@ class Adversaries(object):
         return {'intruder_sent': dict(self.sent), 'intruder_accepted': dict(self.accepted),
                 'intruder_accepted_by_topic': {'%s %s' % k: v for k, v in sorted(self.accepted_by_topic.items())},
                 'intruder_tasks_heard': len(self.tasks), 'selfish_altered': self.altered,
-                'selfish_withheld': self.withheld}
+                'selfish_withheld': self.withheld, 'selfish_preempted': self.preempts}

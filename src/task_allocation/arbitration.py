@@ -23,7 +23,10 @@ adds what the authority node needs around it:
   a ``released`` record whose sender is not the owner. It passes the authority check when it is
   not older than the decision and its sender decided that decision, or outranks the decision's
   authority, or the decision was made by the lost owner itself (whose authority cannot be beaten
-  while it is silent). Without the option such a record is dropped (status.check_status).
+  while it is silent), or by an agent that this agent's own liveness finds silent too
+  (``decider_silent``): with two robots lost, a decision one lost robot made for the other would
+  otherwise outrank every release for ever (measured: Test 4, robot2 and robot3 lost, task 200
+  in seeds 3 and 14 of 20). Without the option such a record is dropped (status.check_status).
 * **Round-robin re-broadcast.** ``next_rebroadcast`` gives one record per call, so that knowledge
   spreads multi-hop over the lossy channel at a bounded rate (the node calls it on a slow
   timer). The full cycle goes through what this agent knows in ascending task order: a
@@ -60,12 +63,14 @@ class Arbiter:
     """
 
     def __init__(self, self_id, allow_self_refresh=True, max_tasks=4096, recent_count=0, rule='authority',
-                 orphan_release=False):
+                 orphan_release=False, equal_authority='keep', decider_silent=None):
         self.self_id = self_id
         self.orphan_release = orphan_release
+        self.decider_silent = decider_silent   # agent -> bool, this agent's liveness (recovery only)
         self.max_tasks = max_tasks
         self.recent_count = recent_count
-        self.table = DecisionTable(self_id, allow_self_refresh=allow_self_refresh, rule=rule)
+        self.table = DecisionTable(self_id, allow_self_refresh=allow_self_refresh, rule=rule,
+                                   equal_authority=equal_authority)
         self._completions = {}     # task -> {robot: StatusRecord}, in order of arrival
         self._first = {}           # task -> StatusRecord of the first completion
         self._released = {}        # task -> StatusRecord of the latest release
@@ -161,7 +166,8 @@ class Arbiter:
             if not self.orphan_release:
                 return NOTHING
             if old is not None and not (record.sender == old.decider or record.authority > old.authority
-                                        or old.decider == old.owner):
+                                        or old.decider == old.owner
+                                        or (self.decider_silent is not None and self.decider_silent(old.decider))):
                 return NOTHING
         self.table.decisions.pop(task, None)
         self._released[task] = record

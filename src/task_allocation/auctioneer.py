@@ -29,6 +29,16 @@ the accepted TaskStatus records of the agent's own authority check):
   robot that has not heard every other robot (a trust packet) within the last ``claim_contact`` s
   is on its own: it finishes the tasks it has but claims no new ones (``decide(round, now)``
   returns nothing), because a claim nobody can hear is how two robots end up doing one task.
+* **Seeding (option ``seed_plan`` > 0, issue 13 option 4, thesis 9.3).** BASE's auction, while
+  it holds a state of every robot at most ``seed_plan`` s old (everyone in contact), allocates
+  every task on its market at each auction phase by a central sequential insertion on the robots'
+  known positions (routing.seed_allocation, min-max), on top of what each robot already has as
+  BASE knows it; ``seed(now, bid_of)`` gives {task: (robot, bid)}, the bid being what that robot
+  would bid for its route (``bid_of(length, now)``), so a robot's own later claim meets the seed
+  in the authority check's total order on equal terms. Every auction (a robot's self_claim) decides a
+  task only once it has been on its market for ``seed_plan`` s, so that BASE's seed, sent at
+  once, normally arrives before the robot claims; a task no seed reached is then claimed as
+  without the option (the auction corrects the plan).
 * ``reauction_query(bid)``: True when a received bid from another robot is for a task this
   agent owns and is higher than any bid already checked for that (round, task); the node then
   asks its CostToSell service and releases the task if ``auction.should_reauction`` says so
@@ -36,6 +46,7 @@ the accepted TaskStatus records of the agent's own authority check):
 """
 from collections import deque
 
+from task_allocation import routing
 from task_allocation.auction import AuctionBook, sequential_auction
 from task_allocation.status import apply_to_tasking
 from task_allocation.messages import BoundedTasking
@@ -46,7 +57,7 @@ AWARDS = ('per_task', 'one_per_bidder', 'self_claim', 'base_sequential')
 
 class Auctioneer:
     def __init__(self, self_id, max_outbox=50, max_tasks=4096, award='per_task', base='BASE',
-                 claim_contact=0.0, peers=()):
+                 claim_contact=0.0, peers=(), seed_plan=0.0):
         if award not in AWARDS:
             raise ValueError('award must be one of %s, got %r' % (', '.join(AWARDS), award))
         self.self_id = self_id
@@ -55,6 +66,9 @@ class Auctioneer:
         self.claim_contact = float(claim_contact)
         self.peers = sorted(p for p in peers if p != self_id)
         self._heard = {}               # peer -> last time a trust packet of it arrived
+        self.seed_plan = float(seed_plan)
+        self._positions = {}           # robot -> (position, stamp of its newest state), seeding
+        self._on_market = {}           # task -> time this agent first saw it on its market
         self.max_outbox = max_outbox
         self.book = AuctionBook()
         self.tasking = BoundedTasking(max_tasks)
@@ -86,6 +100,26 @@ class Auctioneer:
         """A trust packet of `agent` arrived at `now` (contact, for claim_contact)."""
         self._heard[agent] = max(float(now), self._heard.get(agent, float(now)))
 
+    def robot_state(self, robot, position, stamp):
+        """A state of `robot` (seeding at BASE): its position at `stamp`."""
+        if robot in self.peers and (robot not in self._positions or stamp >= self._positions[robot][1]):
+            self._positions[robot] = (tuple(position), float(stamp))
+
+    def seed(self, now, bid_of):
+        """BASE's pre-assignment {task: (robot, bid)} of every task on its market, or {} unless
+        seed_plan is on, this is BASE and every robot's newest state is at most seed_plan s old."""
+        if self.seed_plan <= 0.0 or self.self_id != self.base or not self.peers:
+            return {}
+        if any(r not in self._positions or now - self._positions[r][1] > self.seed_plan for r in self.peers):
+            return {}
+        market = self.tasking.market()
+        if not market:
+            return {}
+        positions = {r: self._positions[r][0] for r in self.peers}
+        assigned = {r: self.tasking.assigned_to(r) for r in self.peers}
+        return {task: (robot, bid_of(length, now))
+                for task, robot, length in routing.seed_allocation(positions, assigned, market)}
+
     def in_contact_with_all(self, now):
         return all(now - self._heard.get(p, -float('inf')) <= self.claim_contact for p in self.peers)
 
@@ -99,6 +133,10 @@ class Auctioneer:
             winner = self.book.winner(task, round_number)
             if winner is not None:
                 out[task] = winner
+        if self.seed_plan > 0.0 and now is not None:
+            market = self.tasking.market()
+            self._on_market = {t: self._on_market.get(t, now) for t in market}
+            out = {t: b for t, b in out.items() if now - self._on_market[t] >= self.seed_plan}
         if self.award == 'self_claim':
             if self.claim_contact > 0.0 and now is not None and not self.in_contact_with_all(now):
                 return {}

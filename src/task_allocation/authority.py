@@ -6,7 +6,19 @@ authority (PageRank) was A, on winning bid B). The rule, as in 7.4:
 
 * a suggestion for a task without a decision is accepted;
 * otherwise it replaces the decision only if its authority is strictly greater than the
-  authority of the decision it replaces (equal authority: the standing decision stays).
+  authority of the decision it replaces.
+
+Equal authority: the thesis's rule is strict ("a higher authority"), so by default
+(``equal_authority='keep'``) the standing decision stays. Ties are exact and not rare:
+authorities are float32 PageRanks, and agents whose trust tables are alike (e.g. out of contact
+in Test 4, at the PageRank floor) get the same value. Then the tables can split for ever:
+measured in Test 4 seed 2, BASE decided task 205 for robot3 and robot3 decided it for robot1,
+both at 135 s with authority 0.0476190; each kept its own, robot1 took BASE's, so robot1
+believed robot3 owned the task and robot3 believed robot1 did, and the mission was never
+verified (also with a 3000 s limit). Options (not the thesis): ``'bid'`` gives a tie to the
+higher bid, then to the decider whose name sorts first (``BASE`` before ``robot1``);
+``'decider'`` to the name alone. Either way every table settles on the same decision whatever
+the order of arrival.
 
 One refinement, on by default (`allow_self_refresh`): a decider may refresh its own decision,
 whatever its current authority, provided the suggestion is not older than the decision. Why: the
@@ -78,6 +90,7 @@ def _finite(value):
 
 
 RULES = ('authority', 'bid')
+EQUAL_AUTHORITY = ('bid', 'decider', 'keep')
 
 
 def order_key(decision):
@@ -107,9 +120,13 @@ class DecisionTable:
     conflicts (list of Conflict, in order).
     """
 
-    def __init__(self, self_id, allow_self_refresh=True, rule='authority'):
+    def __init__(self, self_id, allow_self_refresh=True, rule='authority', equal_authority='keep'):
         if rule not in RULES:
             raise ValueError('rule must be one of %s, got %r' % (', '.join(RULES), rule))
+        if equal_authority not in EQUAL_AUTHORITY:
+            raise ValueError('equal_authority must be one of %s, got %r'
+                             % (', '.join(EQUAL_AUTHORITY), equal_authority))
+        self.equal_authority = equal_authority
         self.self_id = self_id
         self.allow_self_refresh = allow_self_refresh
         self.rule = rule
@@ -138,7 +155,7 @@ class DecisionTable:
             if self_refresh:
                 if now < old.stamp:
                     return False, None
-            elif not authority > old.authority:
+            elif not self._outranks(new, old):
                 return False, None
         self.decisions[task] = new
         if self_refresh or owner == old.owner:
@@ -147,6 +164,14 @@ class DecisionTable:
                             old.owner, old.decider, old.authority, old.bid, new.stamp, old.stamp)
         self.conflicts.append(conflict)
         return True, conflict
+
+    def _outranks(self, new, old):
+        """Rule 'authority': does `new` (another decider's) replace `old`?"""
+        if new.authority != old.authority:
+            return new.authority > old.authority
+        if self.equal_authority == 'bid' and new.bid != old.bid:
+            return new.bid > old.bid
+        return self.equal_authority != 'keep' and new.decider < old.decider
 
     def complete(self, task, by):
         """Mark a task completed by agent `by`; its decision is frozen from now on."""

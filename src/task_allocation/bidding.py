@@ -22,6 +22,10 @@ Option ``bid_rule='makespan'`` (issue 13, not the thesis; task_allocation.routin
 the robot's shortest-found route through its tasks, a bid is -(route length with the task
 inserted at its cheapest place), every such bid is placed (they are all negative), and
 CostToSell is -(route length of all its tasks).
+Option ``bid_rule='finish_time'`` (issue 13): the same route and insertion, but every bid and
+CostToSell is the negated sim time the robot would finish that route, ``-(now + length / speed)``
+(routing.finish_bid), so bids made at different times compare (a late claim of a robot that came
+nearer does not beat an earlier claim whose robot has been driving to the task since).
 
 Option ``claim_hold`` > 0 (issue 13): a task newly decided for this robot enters its execution
 plan only ``claim_hold`` s after the decision's stamp, so that a better competing claim still on
@@ -36,16 +40,18 @@ from task_allocation.status import apply_to_tasking
 from task_allocation.messages import BoundedTasking
 
 
-BID_RULES = ('utility', 'makespan')
+BID_RULES = ('utility', 'makespan', 'finish_time')
+ROUTE_RULES = ('makespan', 'finish_time')
 
 
 class Bidder:
     def __init__(self, self_id, min_distance=planning.DEFAULT_MIN_DISTANCE, max_tasks=4096, bid_rule='utility',
-                 claim_hold=0.0):
+                 claim_hold=0.0, speed=1.0):
         if bid_rule not in BID_RULES:
             raise ValueError('bid_rule must be one of %s, got %r' % (', '.join(BID_RULES), bid_rule))
         self.self_id = self_id
         self.bid_rule = bid_rule
+        self.speed = float(speed)       # m/s, finish_time only
         self.claim_hold = float(claim_hold)
         self._claimed = {}          # own task -> stamp of the decision that made it ours
         self.min_distance = min_distance
@@ -82,19 +88,21 @@ class Bidder:
         tasks = self.allocated()
         if self.claim_hold > 0.0 and now is not None:
             tasks = {t: d for t, d in tasks.items() if now - self._claimed.get(t, -math.inf) >= self.claim_hold}
-        if self.bid_rule == 'makespan':
+        if self.bid_rule in ROUTE_RULES:
             return routing.route_plan(position, tasks, self.min_distance)
         return planning.greedy_plan(position, tasks, self.min_distance)
 
-    def _value(self, position, allocated, task):
+    def _value(self, position, allocated, task, now):
         """(bid value, place it?) for `task` = (id, (position, value))."""
         if self.bid_rule == 'makespan':
             return routing.insertion_bid(position, allocated, task), True
+        if self.bid_rule == 'finish_time':
+            return routing.finish_bid(-routing.insertion_bid(position, allocated, task), now, self.speed), True
         value = planning.bid_value(position, allocated, task, self.min_distance)
         return value, value > 0
 
-    def bids(self, round_number, position):
-        """[(task, value)] to place now in `round_number`: market tasks not bid on yet in this
+    def bids(self, round_number, position, now=0.0):
+        """[(task, value)] to place at `now` in `round_number`: market tasks not bid on yet in this
         round (positive values only), then pending challenges; ascending task ids each."""
         if round_number != self._round:
             self._round = round_number
@@ -105,7 +113,7 @@ class Bidder:
             if task in self._bid_this_round:
                 continue
             self._bid_this_round.add(task)
-            value, place = self._value(position, allocated, (task, data))
+            value, place = self._value(position, allocated, (task, data), now)
             if place:
                 out.append((task, value))
         for task in self.challenges.pending():
@@ -117,12 +125,15 @@ class Bidder:
                 continue        # not known well enough yet; the challenge waits
             self.challenges.should_challenge(task)
             self._bid_this_round.add(task)
-            value, place = self._value(position, allocated, (task, data))
+            value, place = self._value(position, allocated, (task, data), now)
             if place:
                 out.append((task, value))
         return out
 
-    def cost_to_sell(self, task, position):
+    def cost_to_sell(self, task, position, now=0.0):
         if self.bid_rule == 'makespan':
             return routing.makespan_cost_to_sell(position, self.allocated(), task)
+        if self.bid_rule == 'finish_time':
+            cost = routing.makespan_cost_to_sell(position, self.allocated(), task)
+            return cost if cost == routing.NOT_OWNED else routing.finish_bid(-cost, now, self.speed)
         return planning.cost_to_sell(position, self.allocated(), task, self.min_distance)

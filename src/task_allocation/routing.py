@@ -18,6 +18,17 @@ This module gives the pieces for a sequential single-item auction with a min-max
 
 Tasks are {task_id: (position, effective value)} as ``Tasking.assigned_to()`` gives them; values are
 ignored (every waypoint counts the same in a makespan).
+
+Finish-time bids (``finish_bid``, bid rule ``finish_time``): ``-(now + route length / speed)``, the
+negated sim time at which the robot would finish its route. A route length is measured from where
+the robot is when it bids, so lengths of bids made at different times do not compare (a robot
+that bids late, nearer, looks better than one that claimed long ago and has been driving since);
+finish times do, whenever the bids were made.
+
+Seeding (``seed_allocation``, issue 13 option 4, 9.3): BASE's pre-assignment while it hears every
+robot, a sequential single-item auction with a min-max objective run centrally on the robots'
+known positions: each step gives the open task whose cheapest insertion makes some robot's route
+shortest to that robot, until no task is open.
 """
 import math
 
@@ -113,3 +124,44 @@ def route_plan(position, tasks, min_distance):
         utilities[t] = value / max(travelled, min_distance)
         total += utilities[t]
     return order, total, utilities
+
+
+def finish_bid(length, now, speed):
+    """-(now + length / speed): the negated time (s) the robot would finish a route this long."""
+    return -(float(now) + float(length) / float(speed))
+
+
+def seed_allocation(positions, assigned, tasks):
+    """Central sequential insertion with a min-max objective (see the module docstring).
+
+    ``positions``: {robot: position}; ``assigned``: {robot: {task: (position, value)}}, what each
+    robot already has; ``tasks``: {task: (position, value)}, the open tasks to allocate. Returns
+    [(task, robot, route length of that robot after it got the task)] in allocation order. Each
+    step picks the smallest resulting route length (ties: the lower task id, then the robot name),
+    i.e. the task whose best robot finishes soonest, so that long routes get new tasks last.
+    """
+    routes = {}
+    for robot in sorted(positions):
+        have = dict(assigned.get(robot, {}))
+        routes[robot] = (have, route(positions[robot], have))
+    lengths = {r: route_length(positions[r], routes[r][0], routes[r][1]) for r in routes}
+    open_tasks = dict(tasks)
+    out = []
+    while open_tasks and routes:
+        best = None
+        for task in sorted(open_tasks):
+            point = open_tasks[task][0]
+            for robot in sorted(routes):
+                have, order = routes[robot]
+                length = lengths[robot] + insertion_delta(positions[robot], have, order, point)
+                key = (length, task, robot)
+                if best is None or key < best:
+                    best = key
+        length, task, robot = best
+        have, _ = routes[robot]
+        have[task] = open_tasks.pop(task)
+        order = route(positions[robot], have)
+        routes[robot] = (have, order)
+        lengths[robot] = route_length(positions[robot], have, order)
+        out.append((task, robot, lengths[robot]))
+    return out

@@ -66,3 +66,28 @@ def test_intruder_gets_no_frame_accepted_with_auth(tmp_path):
     from_intruder = [ln for ln in stats.links if ln.src == 'intruder']
     assert sum(ln.dropped_bad_tag for ln in from_intruder) > 0
     assert sum(ln.dropped_unknown_sender for ln in from_intruder) > 0
+
+
+RECEIVER = os.path.join(REPO, 'config', 'options', 'receiver_authority.yaml')
+
+
+def decisions_of(bag_path, decider, receivers=('robot1', 'robot3', 'BASE')):
+    """Authorities of ``decider``'s decisions as the receivers' authority nodes accepted them."""
+    topics = ['/%s/taskstatus' % r for r in receivers]
+    with rosbag.Bag(bag_path) as bag:
+        return [msg.authority for _, msg, _ in bag.read_messages(topics=topics)
+                if msg.status == 'assigned' and msg.sender == decider]
+
+
+def test_receiver_authority_in_the_authority_node_bounds_a_selfish_claim(tmp_path):
+    faults = tmp_path / 'claim.yaml'
+    faults.write_text(yaml.safe_dump({'faults': [{'selfish': 'robot2', 'strategy': 'claim', 'from': 0}]}))
+    got = {}
+    for mode in ('faithful', RECEIVER):
+        bag = str(tmp_path / ('%s.bag' % ('recv' if mode == RECEIVER else 'claimed')))
+        proc = batch(['channel:=test2', 'agents:=3', 'seed:=0', 'mission:=' + SMALL, 'time_limit:=600',
+                      'codec:=compact', 'auth:=true', 'faults:=' + str(faults), 'mode:=' + mode, 'bag:=' + bag])
+        assert proc.returncode == 0, proc.stderr[-3000:] + proc.stdout[-2000:]
+        got[mode] = decisions_of(bag, 'robot2')
+    assert got['faithful'] and all(a == 1.0 for a in got['faithful'])   # the claim reaches every table
+    assert got[RECEIVER] and all(a < 0.9 for a in got[RECEIVER])        # each receiver's own PageRank

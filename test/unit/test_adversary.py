@@ -1,7 +1,8 @@
 """Issue 14 in globalsync and swarm_main.adversary: the compact codec and authentication on the
 channel (frame bytes charged and counted, decoded messages delivered), the intruder's frames
-rejected by cause with auth on and accepted with it off, the selfish strategies, the receiver
-authority option, and the fault-file checks of the two new kinds."""
+rejected by cause with auth on and accepted with it off, the selfish strategies (a)-(e), the
+receiver authority option of the authority node, the receiver-side bounds (swarm_main.bounds),
+and the fault-file checks of the two new kinds."""
 import pytest
 import yaml
 from geometry_msgs.msg import Point
@@ -141,17 +142,6 @@ def test_withhold_drops_relays_of_agents_that_give_little_trust():
     assert adv.withheld == 1
 
 
-def test_receiver_authority_replaces_a_claimed_authority(tmp_path):
-    ctx, node = globalsync(tmp_path, codec='ros', auth=False, extra={'authority': 'receiver'})
-    ctx.deliver('/robot2/pageranks', IdValArray(id='robot2', data=[IdVal(id='robot1', value=0.2)]))
-    ctx.advance(1.0)
-    ctx.deliver('/robot1/out/taskstatus', status('robot1', 3, 1.0, authority=1.0))
-    ctx.advance(3.0)
-    got = ctx.published('/robot2/in/taskstatus')
-    assert len(got) == 1 and got[0].authority == pytest.approx(0.2)
-    assert ctx.published('/BASE/in/taskstatus')[0].authority == 0.0     # BASE has no view of robot1 yet
-
-
 @pytest.mark.parametrize('entry,text', [
     ({'intruder': [0, 0], 'from': 0}, 'position'),
     ({'intruder': [0, 0, 0], 'from': 0, 'period': 0}, 'period'),
@@ -162,3 +152,116 @@ def test_receiver_authority_replaces_a_claimed_authority(tmp_path):
 def test_bad_adversary_entries_name_themselves(entry, text):
     with pytest.raises(ParamError, match=text):
         faults.parse_faults({'faults': [entry]}, AGENTS)
+
+
+# -- issue 14, third wave: strategy (a), receiver authority in the authority node, the bounds ----
+
+def test_preempt_relays_the_newest_unrelayed_state_of_another_agent_in_a_share_of_frames():
+    sched = faults.parse_faults({'faults': [{'selfish': 'robot1', 'strategy': 'preempt', 'from': 0}]}, AGENTS)
+    adv = adversary.Adversaries(sched, Wire(AGENTS, {}), AGENTS)
+    adv.observe('robot1', 'state', state('robot2', 4.0))
+    adv.observe('robot1', 'state', state('BASE', 3.0))
+    adv.observe('robot1', 'state', state('robot2', 2.0))            # older: ignored
+    own = [state('robot1', t) for t in (5.0, 6.0, 7.0, 8.0, 9.0, 10.0)]
+    sent = [adv.outgoing('robot1', 'state', m, m.stamp.to_sec()) for m in own]
+    assert sent[0] is own[0] and sent[2] is own[2] and sent[4] is own[4]    # factor 0.5: every second frame
+    assert (sent[1].id, sent[1].sender, sent[1].stamp.to_sec()) == ('robot2', 'robot1', 4.0)   # newest first
+    assert (sent[3].id, sent[3].stamp.to_sec()) == ('BASE', 3.0)
+    assert sent[5] is own[5]                                         # nothing new left to pre-empt
+    assert adv.preempts == 2 and adv.summary()['selfish_preempted'] == 2
+
+
+def test_preempt_spare_skips_agents_that_give_it_much_trust():
+    sched = faults.parse_faults({'faults': [{'selfish': 'robot1', 'strategy': 'preempt', 'from': 0, 'factor': 1.0,
+                                             'spare': True}]}, AGENTS)
+    adv = adversary.Adversaries(sched, Wire(AGENTS, {}), AGENTS)
+    adv.observe('robot1', 'TrustTable', IdValArray(id='robot2', data=[IdVal(id='robot1', value=0.4),
+                                                                      IdVal(id='BASE', value=0.1)]))
+    adv.observe('robot1', 'state', state('robot2', 4.0))
+    adv.observe('robot1', 'state', state('BASE', 3.0))
+    out = adv.outgoing('robot1', 'state', state('robot1', 5.0), 5.0)
+    assert out.id == 'BASE'                                          # robot2 trusts robot1 above its mean
+
+
+@pytest.mark.parametrize('entry,text', [
+    ({'selfish': 'robot1', 'strategy': 'preempt', 'from': 0, 'factor': 2}, 'share'),
+    ({'selfish': 'robot1', 'strategy': 'claim', 'from': 0, 'spare': True}, 'spare'),
+    ({'selfish': 'robot1', 'strategy': 'preempt', 'from': 0, 'spare': 'yes'}, 'spare'),
+])
+def test_bad_preempt_entries_name_themselves(entry, text):
+    with pytest.raises(ParamError, match=text):
+        faults.parse_faults({'faults': [entry]}, AGENTS)
+
+
+def authority_node(mode):
+    return make('authority', agent='robot2', private={'authority': mode})
+
+
+@pytest.mark.parametrize('mode,expected', [('claimed', 1.0), ('receiver', 0.2)])
+def test_authority_node_uses_its_own_pagerank_of_the_decider_with_receiver(mode, expected):
+    ctx, node = authority_node(mode)
+    ctx.deliver('/robot2/pageranks', IdValArray(id='robot2', data=[IdVal(id='robot1', value=0.2),
+                                                                   IdVal(id='robot2', value=0.3)]))
+    ctx.deliver('/robot2/in/taskstatus', status('robot1', 3, 1.0, authority=1.0))
+    decision = node.core.table.decision(3)
+    assert decision.decider == 'robot1' and decision.authority == pytest.approx(expected)
+    assert node.authority == pytest.approx(0.3)
+    # a decision of a decider it has no PageRank for counts as authority 0 (receiver)
+    ctx.deliver('/robot2/in/taskstatus', status('robot3', 4, 2.0, authority=0.9))
+    assert node.core.table.decision(4).authority == pytest.approx(0.9 if mode == 'claimed' else 0.0)
+
+
+def test_authority_node_rejects_a_bad_authority_mode():
+    with pytest.raises(ParamError, match='authority'):
+        authority_node('loudest')
+
+
+def test_cap_shares_water_fills_and_keeps_the_total():
+    from swarm_main.bounds import cap_shares
+    out = cap_shares({'a': 0.6, 'b': 0.1, 'c': 0.1}, 0.5)
+    assert out['a'] == pytest.approx(0.4) and out['b'] == pytest.approx(0.2) and sum(out.values()) == pytest.approx(0.8)
+    assert cap_shares({'a': 0.9, 'b': 0.1}, 0.4) == {'a': 0.5, 'b': 0.5}       # 2 entries cannot meet 0.4
+    honest = {'a': 0.3, 'b': 0.35, 'c': 0.35}
+    assert cap_shares(honest, 0.5) == pytest.approx(honest)
+
+
+def task(tid, parent, x, weight=1.0, meta=False, children=()):
+    return Task(sender='BASE', id=tid, stamp=stamp(0.5), parent=parent, children=list(children), metatask=meta,
+                weight=weight, position=Point(x, 0, -5))
+
+
+def test_bid_cap_cuts_a_bid_above_what_the_receiver_recomputes():
+    from swarm_main.bounds import Bounds
+    b = Bounds(bid_cap=True, speed=0.5)
+    b.observe('robot1', 'task', task(1, 1, 0, weight=2.0, meta=True, children=[2]))
+    b.observe('robot1', 'task', task(2, 1, 10.0, weight=0.5))        # effective value 1.0, at x = 10
+    b.observe('robot1', 'state', StateRelay(sender='robot2', id='robot2', stamp=stamp(2.0), pos=Point(0, 0, -5),
+                                            destination=Point(), task=-1))
+    bid = Bid(sender='robot2', id=2, stamp=stamp(4.0), auction=1, bid=0.5)
+    out = b.apply('robot1', 'bid', bid, selfish={'robot2'})
+    assert out.bid == pytest.approx(1.0 / 9.0) and bid.bid == 0.5     # 10 m away, may have moved 1 m
+    honest = Bid(sender='robot2', id=2, stamp=stamp(4.0), auction=1, bid=0.1)
+    assert b.apply('robot1', 'bid', honest) is honest
+    makespan = Bid(sender='robot2', id=2, stamp=stamp(4.0), auction=1, bid=-3.0)   # a route shorter than 9 m
+    assert b.apply('robot1', 'bid', makespan).bid == pytest.approx(-9.0)
+    unknown = Bid(sender='robot2', id=7, stamp=stamp(4.0), auction=1, bid=5.0)
+    assert b.apply('robot1', 'bid', unknown) is unknown
+    assert b.summary() == {'trust_capped': 0, 'trust_capped_honest': 0, 'bids_capped': 2, 'bids_capped_honest': 1,
+                           'bids_unchecked': 1}
+
+
+def test_globalsync_applies_the_trust_cap_and_reports_it(tmp_path):
+    ctx, node = globalsync(tmp_path, codec='ros', auth=False, extra={'trust_cap': 0.5})
+    ctx.advance(1.0)
+    ctx.deliver('/robot1/out/TrustTable', IdValArray(id='robot1', data=[IdVal(id='BASE', value=0.1),
+                                                                        IdVal(id='robot2', value=0.3)]))
+    ctx.advance(3.0)
+    got = {e.id: e.value for e in ctx.published('/robot2/in/TrustTable')[0].data}
+    assert got == {'BASE': pytest.approx(0.2), 'robot2': pytest.approx(0.2)}
+    report = yaml.safe_load(ctx.published('/channel/adversary')[-1].data)
+    assert report['trust_capped'] == 2 and report['trust_capped_honest'] == 2    # to BASE and robot2
+
+
+def test_bounds_are_off_by_default(tmp_path):
+    ctx, node = globalsync(tmp_path, codec='ros', auth=False)
+    assert not node.bounds and node.channel.accept is None and node.adv_pub is None

@@ -87,6 +87,7 @@ def test_scenario_counts_conflicts():
     #   t=4 robot1 decides task 1 -> robot3                      0.30 > 0.25: conflict #2
     #   t=5 robot2 decides task 2 -> robot1                      accepted, first
     #   t=6 robot1 decides task 2 -> robot1                      same owner: no conflict
+    # The thesis's strict rule (the default, equal_authority='keep'); the tie-break options are below.
     pr = {'robot1': 0.30, 'robot2': 0.25, 'robot3': 0.20, 'BASE': 0.25}
     table = DecisionTable('robot3')
     steps = [(1, 'robot3', 'robot3'), (1, 'robot2', 'robot2'), (1, 'robot3', 'BASE'),
@@ -109,3 +110,54 @@ def test_bad_suggestions_rejected():
     with pytest.raises(ValueError, match=BAD_AUTHORITY):
         table.propose(5, 'robot2', 'robot2', float('inf'), 1.0, 0.0)
     assert table.decision(5) is None
+
+
+def test_equal_authority_goes_to_the_decider_whose_name_sorts_first():
+    table = DecisionTable('robot1', equal_authority='decider')
+    table.propose(5, 'robot1', 'robot3', 0.25, 1.0, 10.0)
+    accepted, conflict = table.propose(5, 'robot3', 'BASE', 0.25, 0.9, 10.0)
+    assert accepted and conflict.winner_decider == 'BASE' and conflict.loser_decider == 'robot3'
+    # The other way round the standing decision stays: the order, not arrival, decides.
+    assert table.propose(5, 'robot1', 'robot3', 0.25, 1.0, 11.0) == (False, None)
+    assert table.owner(5) == 'robot3'
+    # A strictly higher authority still wins whatever the names.
+    assert table.propose(5, 'robot1', 'robot3', 0.26, 1.0, 12.0)[0]
+
+
+def test_equal_authority_tables_agree_whatever_the_arrival_order():
+    # Test 4 seed 2, task 205 at 135 s (authority.py's docstring): BASE -> robot3, robot3 -> robot1,
+    # robot1 -> robot1, BASE and robot3 at the same float32 authority. With 'keep' the tables split
+    # (robot1 and robot3 each believe the other owns the task); with the tie-break they agree.
+    import itertools
+    a = 0.0476190485060215
+    offers = [('robot3', 'BASE', a), ('robot1', 'robot3', a), ('robot1', 'robot1', 0.0375)]
+
+    def final(order, agent, rule):
+        table = DecisionTable(agent, equal_authority=rule)
+        for owner, decider, authority in order:
+            table.propose(205, owner, decider, authority, 0.014, 135.0)
+        return table.owner(205)
+    agents = ('BASE', 'robot1', 'robot2', 'robot3')
+    tied = {final(order, agent, 'decider') for order in itertools.permutations(offers) for agent in agents}
+    assert tied == {'robot3'}
+    # 'bid': the same bid here (0.014), so the names decide as above.
+    assert {final(order, agent, 'bid') for order in itertools.permutations(offers) for agent in agents} == {'robot3'}
+    kept = {final(order, agent, 'keep') for order in itertools.permutations(offers) for agent in agents}
+    assert kept == {'robot3', 'robot1'}
+
+
+def test_equal_authority_bid_gives_the_tie_to_the_higher_bid_then_the_name():
+    table = DecisionTable('robot1', equal_authority='bid')
+    table.propose(5, 'robot3', 'BASE', 0.25, 0.9, 10.0)
+    accepted, conflict = table.propose(5, 'robot1', 'robot3', 0.25, 1.0, 10.0)
+    assert accepted and conflict.winner_bid == 1.0 and conflict.loser_bid == 0.9
+    assert table.propose(5, 'robot3', 'BASE', 0.25, 0.9, 11.0) == (False, None)
+    # Equal bids too: the name that sorts first.
+    assert table.propose(5, 'robot2', 'robot2', 0.25, 1.0, 12.0)[0]
+    assert table.propose(5, 'robot3', 'robot3', 0.25, 1.0, 13.0) == (False, None)
+    assert table.owner(5) == 'robot2'
+
+
+def test_equal_authority_rule_is_checked():
+    with pytest.raises(ValueError, match='equal_authority'):
+        DecisionTable('robot1', equal_authority='first')

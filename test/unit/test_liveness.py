@@ -99,6 +99,39 @@ def test_a_release_older_than_the_decision_or_from_a_lower_authority_is_refused(
     assert a.receive(StatusRecord(1, RELEASED, 'robot1', 'robot2', 0.6, 0.0, 50.0)).changes
     assert a.owner(1) is None
 
+def test_a_decision_by_a_silent_decider_does_not_block_the_release():
+    # Two robots lost: robot2 (0.5) decided task 1 for robot3; BASE (0.3) may release it only
+    # because its liveness finds the decider silent too (Test 4, task 200, seeds 3 and 14).
+    silent = {'robot2', 'robot3'}
+    blocked = Arbiter('BASE', orphan_release=True)
+    blocked.receive(decision(1, 'robot3', 'robot2', 0.5, 10.0))
+    assert blocked.receive(StatusRecord(1, RELEASED, 'BASE', 'robot3', 0.3, 0.0, 200.0)).changes == ()
+    a = Arbiter('BASE', orphan_release=True, decider_silent=lambda agent: agent in silent)
+    a.receive(decision(1, 'robot3', 'robot2', 0.5, 10.0))
+    assert a.receive(StatusRecord(1, RELEASED, 'BASE', 'robot3', 0.3, 0.0, 200.0)).changes
+    assert a.owner(1) is None
+    # A live decider's decision still needs the higher authority.
+    silent.discard('robot2')
+    b = Arbiter('BASE', orphan_release=True, decider_silent=lambda agent: agent in silent)
+    b.receive(decision(2, 'robot3', 'robot2', 0.5, 10.0))
+    assert b.receive(StatusRecord(2, RELEASED, 'BASE', 'robot3', 0.3, 0.0, 200.0)).changes == ()
+
+
+def test_authority_node_releases_a_task_decided_by_another_silent_robot():
+    ctx, node = make('authority', agent='BASE', params=RECOVERY,
+                     private={'owner_timeout': 30.0, 'contact_window': 10.0, 'contact_settle': 10.0})
+    ctx.deliver('pageranks', IdValArray(data=[IdVal(id='BASE', value=0.1)]))
+    ctx.deliver('in/taskstatus', TaskStatus(id=7, status=ASSIGNED, sender='robot2', owner='robot3',
+                                            authority=0.3, bid=1.0, stamp=stamp(0.0)))
+    for t in range(0, 60):
+        ctx.deliver('states', state('robot1', float(t)))
+        if t <= 10:
+            ctx.deliver('states', state('robot2', float(t)))
+            ctx.deliver('states', state('robot3', float(t)))
+        ctx.advance(1.0)
+    assert (7, RELEASED, 'BASE', 'robot3') in statuses(ctx) and node.core.owner(7) is None
+
+
 # -- the authority node with recovery on
 
 RECOVERY = {'/scenario/recovery': True}

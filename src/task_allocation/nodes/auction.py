@@ -18,22 +18,28 @@ Uses:       CostToSell (adaptive_autonomy/Cost) of this agent's bidding (robots;
 Parameters (config/mission.yaml): ~relay_rate (Hz sim), ~send_jitter (0..1), ~max_outbox,
   ~max_tasks, ~service_timeout (wall s), ~award (per_task = thesis, one_per_bidder, self_claim,
   base_sequential), ~claim_contact (s, 0 = off; with > 0 also subscribes in/TrustTable: a robot
-  that has not heard every robot that long claims nothing), ~reauction (bool, true = thesis);
-  mode:=improved may override these three;
+  that has not heard every robot that long claims nothing), ~reauction (bool, true = thesis),
+  ~seed_plan (s, 0 = off; > 0: BASE also subscribes states (adaptive_autonomy/StateRelay) and
+  pre-assigns its market while every robot's state is that fresh, and every auction decides a
+  task only after it has been on its market that long; auctioneer.py), with ~bid_rule and
+  ~bid_speed giving the seeds' bids; mode:=improved may override these;
   agent_name, /scenario/seed
 """
 import functools
+import math
 
 from std_msgs.msg import String
 
-from adaptive_autonomy.msg import Bid, IdValArray, Task, TaskStatus
+from adaptive_autonomy.msg import Bid, IdValArray, StateRelay, Task, TaskStatus
 from adaptive_autonomy.srv import Cost
 from swarm_main.convert import bid_msg, bid_record, status_msg, status_record
 from swarm_main.nodeutil import DropCounter, agent_set, jitter_key, receive_task
 from swarm_main.runtime import ServiceUnavailable
 from task_allocation.auction import check_bid, should_reauction
 from swarm_main.modes import option
+from task_allocation import routing
 from task_allocation.auctioneer import AWARDS, Auctioneer
+from task_allocation.bidding import BID_RULES
 from task_allocation.jitter import Jitter
 from task_allocation.status import ASSIGNED, RELEASED, StatusRecord
 from task_allocation.tasking import AUCTION, parse_bidding_state
@@ -50,7 +56,15 @@ class Auction(object):
         self.core = Auctioneer(self.agent, ctx.param('~max_outbox', kind=int, low=1),
                                ctx.param('~max_tasks', kind=int, low=1),
                                option(ctx, 'award', kind=str, choices=AWARDS), base,
-                               option(ctx, 'claim_contact', low=0.0), robots)
+                               option(ctx, 'claim_contact', low=0.0), robots,
+                               option(ctx, 'seed_plan', low=0.0))
+        # Seeds carry the bid their robot would make for its route, so they compare with claims.
+        bid_rule = option(ctx, 'bid_rule', kind=str, choices=BID_RULES)
+        speed = ctx.param('~bid_speed', low=0.0, low_open=True)
+        self.seed_bid = (lambda length, now: routing.finish_bid(length, now, speed)) \
+            if bid_rule == 'finish_time' else (lambda length, now: -length)
+        if self.core.seed_plan > 0.0 and self.agent == base:
+            ctx.subscribe('states', StateRelay, self.on_state, queue_size=len(robots) * 2 + 2)
         # Option (issue 13): false = no re-auction; a task given back after a conflict's bids
         # were compared would be counted against the new owner (8.4), and self_claim rounds
         # already balance the load.
@@ -109,6 +123,13 @@ class Auction(object):
             self.suggestion_pub.publish(status_msg(StatusRecord(bid.task, RELEASED, self.agent, self.agent,
                                                                 0.0, 0.0, self.ctx.now())))
 
+    def on_state(self, msg):
+        stamp = msg.stamp.to_sec()
+        pos = (msg.pos.x, msg.pos.y, msg.pos.z)
+        if msg.id not in self.bidders or not all(math.isfinite(v) for v in pos + (stamp,)):
+            return self.drops.drop('bad state')
+        self.core.robot_state(msg.id, pos, stamp)
+
     def on_trust_packet(self, msg):
         if msg.id in self.bidders:
             self.core.heard(msg.id, self.ctx.now())
@@ -125,6 +146,12 @@ class Auction(object):
         for task, bid in self.core.decide(round_number, now).items():
             self.suggestion_pub.publish(status_msg(StatusRecord(task, ASSIGNED, self.agent, bid.bidder,
                                                                 0.0, bid.value, now)))
+        seeds = self.core.seed(now, self.seed_bid)
+        for task, (robot, value) in sorted(seeds.items()):
+            self.suggestion_pub.publish(status_msg(StatusRecord(task, ASSIGNED, self.agent, robot, 0.0, value, now)))
+        if seeds:
+            self.ctx.loginfo('auction: sim %.1f s: seeded %s', now,
+                             ', '.join('%d->%s' % (t, r) for t, (r, _) in sorted(seeds.items())))
 
     def schedule_relay(self):
         self.ctx.timer(self.jitter.next_delay(), self.on_relay, oneshot=True)

@@ -20,7 +20,10 @@ Publishes:  taskstatus (TaskStatus: every accepted decision, completion and rele
   out/taskstatus (TaskStatus), conflict (adaptive_autonomy/Conflict)
 Parameters (config/mission.yaml): ~rebroadcast_rate (Hz sim), ~send_jitter (0..1),
   ~recent_count (int >= 0), ~allow_self_refresh (bool), ~max_tasks, ~arbitration (authority =
-  thesis; bid = one total order, best bid first; mode:=improved may override it); agent_name,
+  thesis; bid = one total order, best bid first; mode:=improved may override it), ~authority
+  (claimed = thesis: a received decision carries its decider's PageRank as the decider claims it;
+  receiver (issue 14, the bound of selfish strategy (d)): this agent's own PageRank of the
+  decider, from pageranks, 0 if unknown, replaces the claimed one); agent_name,
   /scenario/seed (jitter draws)
 Recovery (issue 12, /scenario/recovery true; off = the thesis): also subscribes states
   (adaptive_autonomy/StateRelay, every known state with its stamp) and every ~liveness_period
@@ -29,6 +32,7 @@ Recovery (issue 12, /scenario/recovery true; off = the thesis): also subscribes 
   the releases go through the authority check (Arbiter.release_lost) and out like any release.
   Received releases of a lost owner's task by another agent are accepted only in this mode.
 """
+import dataclasses
 import math
 
 from adaptive_autonomy.msg import Conflict, IdValArray, StateRelay, TaskStatus
@@ -36,11 +40,14 @@ from swarm_main.convert import conflict_msg, status_msg, status_record
 from swarm_main.nodeutil import DropCounter, agent_set, jitter_key
 from swarm_main.modes import option
 from task_allocation.arbitration import Arbiter
-from task_allocation.authority import RULES
+from task_allocation.authority import EQUAL_AUTHORITY, RULES
 from swarm_main.params import check
 from task_allocation.jitter import Jitter
 from task_allocation.liveness import OwnerLiveness
 from task_allocation.status import ASSIGNED, COMPLETED, RELEASED, check_status
+
+
+RECEIVED_AUTHORITY = ('claimed', 'receiver')
 
 
 class Authority(object):
@@ -55,17 +62,22 @@ class Authority(object):
         self.core = Arbiter(self.agent, ctx.param('~allow_self_refresh', kind=bool),
                             ctx.param('~max_tasks', kind=int, low=1), ctx.param('~recent_count', kind=int, low=0),
                             rule=option(ctx, 'arbitration', kind=str, choices=RULES),
-                            orphan_release=self.recovery)
+                            orphan_release=self.recovery,
+                            equal_authority=option(ctx, 'equal_authority', kind=str, choices=EQUAL_AUTHORITY))
         liveness = OwnerLiveness(self.agent, ctx.param('~owner_timeout', low=0.0, low_open=True),
                                  ctx.param('~contact_window', low=0.0, low_open=True),
                                  ctx.param('~contact_settle', low=0.0), start=ctx.now())
         period = ctx.param('~liveness_period', low=0.0, low_open=True)
         self.liveness = liveness if self.recovery else None
+        if self.recovery:
+            self.core.decider_silent = lambda agent: agent != self.agent and liveness.silent(agent, ctx.now())
         self.jitter = Jitter(1.0 / ctx.param('~rebroadcast_rate', low=0.0, low_open=True),
                              ctx.param('~send_jitter', low=0.0, high=1.0, high_open=True),
                              jitter_key(ctx, self.agent, 'authority'))
         self.drops = DropCounter(ctx)
         self.authority = 0.0
+        self.received_authority = option(ctx, 'authority', kind=str, choices=RECEIVED_AUTHORITY)
+        self.view = {}   # agent -> its PageRank as this agent computes it (~authority receiver)
         self.status_pub = ctx.publisher('taskstatus', TaskStatus, queue_size=100)
         self.out_pub = ctx.publisher('out/taskstatus', TaskStatus, queue_size=20)
         self.conflict_pub = ctx.publisher('conflict', Conflict, queue_size=20)
@@ -95,9 +107,9 @@ class Authority(object):
             self.publish(outcome)
 
     def on_pageranks(self, msg):
-        for entry in msg.data:
-            if entry.id == self.agent and math.isfinite(entry.value) and entry.value >= 0.0:
-                self.authority = float(entry.value)
+        self.view = {e.id: float(e.value) for e in msg.data if math.isfinite(e.value) and e.value >= 0.0}
+        if self.agent in self.view:
+            self.authority = self.view[self.agent]
 
     def on_suggestion(self, msg):
         now = msg.stamp.to_sec()
@@ -127,6 +139,9 @@ class Authority(object):
         ok, reason = check_status(record, self.known, orphan_release=self.recovery)
         if not ok:
             return self.drops.drop('taskstatus: ' + reason)
+        if self.received_authority == 'receiver' and record.status == ASSIGNED:
+            # the decider's claim is not verifiable; this agent's own PageRank of it is
+            record = dataclasses.replace(record, authority=self.view.get(record.sender, 0.0))
         try:
             outcome = self.core.receive(record)
         except ValueError as err:

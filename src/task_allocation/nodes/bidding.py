@@ -15,8 +15,9 @@ Publishes:  bid (adaptive_autonomy/Bid, this robot's own bids), plan (std_msgs/I
   first task's utility, 0 with no plan), at ~plan_rate and at once when the plan changes
 Services:   CostToSell (adaptive_autonomy/Cost: plan utility lost if the task is removed)
 Parameters (config/mission.yaml): ~min_distance (m, > 0), ~plan_rate (Hz sim), ~max_tasks,
-  ~bid_rule (utility = thesis, makespan = insertion bids), ~claim_hold (s, 0 = thesis); mode:=improved
-  may override both; agent_name
+  ~bid_rule (utility = thesis, makespan = insertion bids, finish_time = insertion bids as finish
+  times), ~claim_hold (s, 0 = thesis); mode:=improved may override both; ~bid_speed (m/s, the
+  speed finish_time assumes); agent_name
 """
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Float32, Int32, String
@@ -40,7 +41,8 @@ class Bidding(object):
         self.core = Bidder(self.agent, ctx.param('~min_distance', low=0.0, low_open=True),
                            ctx.param('~max_tasks', kind=int, low=1),
                            option(ctx, 'bid_rule', kind=str, choices=BID_RULES),
-                           option(ctx, 'claim_hold', low=0.0))
+                           option(ctx, 'claim_hold', low=0.0),
+                           ctx.param('~bid_speed', low=0.0, low_open=True))
         self.drops = DropCounter(ctx)
         self.position = None
         self.phase = None
@@ -87,7 +89,7 @@ class Bidding(object):
         if self.phase is None or self.phase[0] != BIDDING or self.position is None:
             return
         now = self.ctx.now()
-        for task, value in self.core.bids(self.phase[1], self.position):
+        for task, value in self.core.bids(self.phase[1], self.position, now):
             self.bid_pub.publish(bid_msg(BidRecord(task, self.agent, value, self.phase[1], now)))
 
     def publish_plan(self, force):
@@ -105,4 +107,4 @@ class Bidding(object):
     def on_cost_to_sell(self, req):
         if self.position is None:
             return CostResponse(cost=0.0)
-        return CostResponse(cost=self.core.cost_to_sell(req.id, self.position))
+        return CostResponse(cost=self.core.cost_to_sell(req.id, self.position, self.ctx.now()))
