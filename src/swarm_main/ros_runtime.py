@@ -134,9 +134,10 @@ class _Raw(object):
         return self.callback(msg, len(raw._buff))
 
 
-class _AgentPublisher(object):
-    """A publisher of a class in an agent process: a publish that races the process's end (the
-    topic closed under a callback already running) is dropped, not a traceback."""
+class _Publisher(object):
+    """A node class's publisher, in either layout: a publish that races the process's end (the
+    topic closed under a timer or callback already running, e.g. when roslaunch stops the nodes)
+    is dropped, not a traceback."""
 
     def __init__(self, pub):
         self.pub = pub
@@ -197,11 +198,10 @@ class RosContext(NodeContext):
 
     def publisher(self, topic, msg_class, latch=False, queue_size=10):
         topic = self.resolve(topic)
-        if self.process is None:
-            return rospy.Publisher(topic, msg_class, queue_size=queue_size, latch=latch)
-        # One send queue per topic per process: the largest asked wins.
-        queue_size = self.process.pub_queues.ask(topic, queue_size)
-        return _AgentPublisher(rospy.Publisher(topic, msg_class, queue_size=queue_size, latch=latch))
+        if self.process is not None:
+            # One send queue per topic per process: the largest asked wins.
+            queue_size = self.process.pub_queues.ask(topic, queue_size)
+        return _Publisher(rospy.Publisher(topic, msg_class, queue_size=queue_size, latch=latch))
 
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
         self.wiring.subscribe(self.resolve(topic), msg_class, self._locked(callback), queue_size=queue_size,
