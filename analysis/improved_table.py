@@ -5,8 +5,8 @@
 Reads DIR/<config>/<test>/seed<N>/metrics.json (as ``scripts/improved_table`` writes them with the
 batch runner) and gives per config and test: seeds, share verified, mission time (the verdict's;
 median and 95 % percentile-bootstrap CI, analysis.stats) and its ratio to REFERENCE, conflicts
-and wrong winners (thesis 8.4 counting, analysis.metrics.conflict_table: median and the largest
-seed), duplicate completions (tasks completed by 2+ robots, median and largest) and bytes offered
+and wrong winners (thesis 8.4 counting, analysis.metrics.conflict_table: sum and the largest
+seed; and beside it the count by the decision each task ended with, ``wrong_winners_final``), duplicate completions (tasks completed by 2+ robots, median and largest) and bytes offered
 to the channel per task completed (median).
 """
 import glob
@@ -37,6 +37,7 @@ def row(metrics):
     times = [m.get('verdict_mission_time') for m in verified]
     conflicts = [(m.get('conflicts') or {}).get('count') for m in metrics]
     wrong = [(m.get('conflicts') or {}).get('wrong_winners') for m in metrics]
+    wrong_final = [(m.get('conflicts') or {}).get('wrong_winners_final') for m in metrics]
     dups = [len((m.get('completions') or {}).get('duplicated_tasks') or []) for m in metrics]
     per_task = []
     for m in metrics:
@@ -51,6 +52,7 @@ def row(metrics):
             'ratio': med / REFERENCE if med is not None else None,
             'conflicts_median': stats.median(conflicts) if conflicts else None,
             'wrong_total': sum(w or 0 for w in wrong), 'wrong_max': max((w or 0 for w in wrong), default=None),
+            'wrong_final_total': sum(w or 0 for w in wrong_final),
             'dup_median': stats.median(dups) if dups else None, 'dup_max': max(dups, default=None),
             'bytes_per_task': stats.median(per_task) if per_task else None}
 
@@ -75,15 +77,16 @@ def _f(v, fmt='%.1f'):
 
 def markdown(data):
     lines = ['| config | test | seeds | verified | mission time median [95 %% CI] (s) | / %.1f s | conflicts (median) | '
-             'wrong winners (sum / max per seed) | duplicates (median / max) | bytes per task (median) |' % REFERENCE,
-             '|---|---|---|---|---|---|---|---|---|---|']
+             'wrong winners (sum / max per seed) | by final decision (sum) | duplicates (median / max) | '
+             'bytes per task (median) |' % REFERENCE,
+             '|---|---|---|---|---|---|---|---|---|---|---|']
     for config, tests in data.items():
         for test, r in sorted(tests.items()):
             ci = '[%s, %s]' % (_f(r['time_ci'][0]), _f(r['time_ci'][1])) if r['time_ci'] else ''
-            lines.append('| %s | %s | %d | %s | %s %s | %s | %s | %d / %s | %s / %s | %s |' % (
+            lines.append('| %s | %s | %d | %s | %s %s | %s | %s | %d / %s | %d | %s / %s | %s |' % (
                 config, test, r['seeds'], _f(r['verified'], '%.2f'), _f(r['time_median']), ci,
                 _f(r['ratio'], '%.2f'), _f(r['conflicts_median']), r['wrong_total'], _f(r['wrong_max'], '%d'),
-                _f(r['dup_median']), _f(r['dup_max'], '%d'), _f(r['bytes_per_task'], '%.0f')))
+                r['wrong_final_total'], _f(r['dup_median']), _f(r['dup_max'], '%d'), _f(r['bytes_per_task'], '%.0f')))
     return '\n'.join(lines) + '\n'
 
 

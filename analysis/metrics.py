@@ -22,6 +22,12 @@ Rules that decide a number (also stated in the report):
   the two. A task that flip-flops r2 -> r1 -> r2 and ends with the better bidder has none. A
   conflicted task BASE never saw completed has no final owner: it is not a wrong winner and is
   counted apart (``unfinished_conflicted_tasks``).
+* Wrong winners by the final decision (``wrong_winners_final``, a second count beside 8.4's, issue
+  13): the same tasks and the same other robots' bids, but the final owner's bid is the bid of the
+  decision its own table held for it when it reported the task completed (its ``taskstatus``),
+  i.e. the bid the task "ended with". The two differ when the final owner held two decisions of
+  its own: 8.4's pair rule can charge it for a weaker claim of its own that a better decision for
+  it (e.g. BASE's seed) replaced later (seen in improved-mode Test 4 runs).
 * Packet size per message type (8.5): ``sum(delivered_bytes) / sum(delivered_msgs)`` over all
   links, or the offered counters when nothing of that type was delivered.
 * Channel use in bps: ``8 * bytes / duration``. The channel has one FIFO link per directed pair,
@@ -155,6 +161,16 @@ def final_owners(statuses, base='BASE'):
     return out
 
 
+def _ended_bid(statuses, task, robot):
+    """Bid of the decision for `robot` that `robot`'s own table held for `task` when it reported
+    it completed (the last accepted 'assigned' record before its completion), or None."""
+    own = sorted((s for s in statuses if s['agent'] == robot and int(s['task']) == task), key=lambda s: s['t'])
+    done = next((s['t'] for s in own if s['status'] == 'completed' and (s['owner'] or s['sender']) == robot), None)
+    held = [s for s in own if s['status'] == 'assigned' and s['owner'] == robot
+            and (done is None or s['t'] <= done) and s.get('bid') is not None]
+    return held[-1]['bid'] if held else None
+
+
 def _decision_key(c, side):
     return (c[side + '_decider'], c[side + '_owner'], c.get(side + '_stamp'))
 
@@ -165,12 +181,13 @@ def conflict_table(conflicts, statuses, base='BASE'):
     ``conflicts``: records with keys t, agent (where it was logged), task, and for each side
     (winner = the replacing decision, loser = the replaced one) ``_owner``, ``_decider``,
     ``_bid`` and ``_stamp`` (None in bags recorded before stamps existed). ``statuses``: as for
-    ``final_owners``. Returns {'count', 'wrong_winners', 'records', 'same_owner_records',
+    ``final_owners``. Returns {'count', 'wrong_winners', 'wrong_winners_final', 'records', 'same_owner_records',
     'conflicted_tasks', 'unfinished_conflicted_tasks', 'rows': one per overturn event [task,
     winner, winner_decider, winner_bid, winner_stamp, loser, loser_decider, loser_bid,
     loser_stamp, logged_at, first_time], 'tasks': one per task with a conflict [task,
     final_owner (None if BASE never accepted a completion), events, wrong (None when
-    unfinished), beaten: [{robot, final_bid, robot_bid}] the pairs compared]}.
+    unfinished), beaten: [{robot, final_bid, robot_bid}] the pairs compared, ended_bid (the final
+    owner's own decision when it completed, None if unknown), wrong_final]}.
     """
     events = {}
     same_owner = 0
@@ -212,8 +229,12 @@ def conflict_table(conflicts, statuses, base='BASE'):
             entry['beaten'] = [{'robot': o, 'final_bid': fb, 'robot_bid': ob}
                                for o, (_, fb, ob) in sorted(latest.items(), key=lambda kv: agent_key(kv[0]))]
             entry['wrong'] = any(b['final_bid'] < b['robot_bid'] for b in entry['beaten'])
+            entry['ended_bid'] = _ended_bid(statuses, task, final)
+            entry['wrong_final'] = entry['wrong'] if entry['ended_bid'] is None else \
+                any(entry['ended_bid'] < b['robot_bid'] for b in entry['beaten'])
         tasks.append(entry)
     return {'count': len(rows), 'wrong_winners': sum(1 for t in tasks if t['wrong']),
+            'wrong_winners_final': sum(1 for t in tasks if t.get('wrong_final')),
             'records': len(conflicts), 'same_owner_records': same_owner,
             'conflicted_tasks': len(tasks),
             'unfinished_conflicted_tasks': sum(1 for t in tasks if t['final_owner'] is None),

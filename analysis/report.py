@@ -400,9 +400,9 @@ def render_report(m):
 
     c = m['conflicts']
     md.append('## Conflicts and wrong winners (thesis 8.4)\n')
-    md.append(md_table(['conflicts', 'wrong winners', 'tasks with a conflict', 'of them never completed at BASE',
-                        'conflict records', 'same-owner records'],
-                       [[c['count'], c['wrong_winners'], c.get('conflicted_tasks'),
+    md.append(md_table(['conflicts', 'wrong winners', 'by final decision', 'tasks with a conflict',
+                        'of them never completed at BASE', 'conflict records', 'same-owner records'],
+                       [[c['count'], c['wrong_winners'], c.get('wrong_winners_final'), c.get('conflicted_tasks'),
                          c.get('unfinished_conflicted_tasks'), c['records'], c['same_owner_records']]]) + '\n')
     md.append('As thesis 8.4 counts them. A conflict is one overturn event: a decision replaced by a '
               'decision with a different owner on higher PageRank, identified by both decisions '
@@ -411,7 +411,8 @@ def render_report(m):
               '(first completion accepted at BASE) with a robot whose bid was below that of a robot '
               'it competed with in the task\'s conflicts, comparing the bids the two decisions were '
               'made on, in their latest event. A conflicted task BASE never saw completed is not '
-              'counted as a wrong winner.\n')
+              'counted as a wrong winner. "By final decision" compares instead the bid of the decision '
+              'the final owner\'s own table held when it completed the task.\n')
     if c['rows']:
         md.append(md_table(['task', 'winner', 'by', 'winner bid', 'loser', 'by', 'loser bid',
                             'logged at', 'first at [s]'],
@@ -419,11 +420,13 @@ def render_report(m):
                              r['loser'], r['loser_decider'], fmt(r['loser_bid'], 4),
                              fmt(r['logged_at']), fmt(r['first_time'])] for r in c['rows']]) + '\n')
     if c.get('tasks'):
-        md.append(md_table(['task', 'ended with', 'conflicts', 'bids compared (ended with vs other)', 'wrong winner'],
+        md.append(md_table(['task', 'ended with', 'conflicts', 'bids compared (ended with vs other)', 'wrong winner',
+                            'final decision bid', 'wrong by it'],
                            [[t['task'], t['final_owner'] or 'not completed at BASE', t['events'],
                              '; '.join('%s vs %s %s' % (fmt(b['final_bid'], 4), b['robot'], fmt(b['robot_bid'], 4))
                                        for b in t['beaten']) or DASH,
-                             fmt(t['wrong'])] for t in c['tasks']]) + '\n')
+                             fmt(t['wrong']), fmt(t.get('ended_bid'), 4), fmt(t.get('wrong_final'))]
+                            for t in c['tasks']]) + '\n')
 
     sd = m.get('state_delivery')
     if sd and any(sd[b]['offered'] for b in sd):

@@ -13,6 +13,9 @@ start: 0.0              # s: round 0 starts here
 area: [[-100.0, -100.0, -50.0], [100.0, 100.0, 0.0]]   # m, [min corner, max corner], mission.DEFAULT_AREA
 release_per_round: 1    # simple tasks each meta-task releases per round; 0 = all at the first round
 task_rate: 0.5          # Task messages per second on out/task: new ones first, then round-robin
+resend_rate: 0.0        # issue 13 option: Task re-sends per second once every released task went out
+                        # once (0 = task_rate, the thesis's one rate); lets new tasks go out fast
+                        # without the round-robin re-sends filling a slow link
 send_jitter: 0.5        # taskfeed, auction, authority: each gap between sends on the channel is
                         # 1/rate x uniform(1 - j, 1 + j), so senders do not lock in phase
 
@@ -39,6 +42,9 @@ claim_contact: 0.0      # s: 0 = off (thesis); > 0 (issue 13, adaptive autonomy,
 seed_plan: 0.0          # s: 0 = off (thesis); > 0 (issue 13, BASE pre-assignment): while BASE holds a state
                         # of every robot this fresh it allocates its market centrally (min-max insertion),
                         # and an auction decides a task only after it has been on its market this long
+claim_below: 0          # 0 = off (thesis); N > 0 (issue 13, award self_claim): a robot claims a new task
+                        # only while it holds fewer than N unfinished ones (1 = only when idle), so
+                        # BASE's seeds, slow over a lossy channel, have longer to arrive first
 reauction: true         # true: re-auction when a bid beats CostToSell (thesis B.2.6); false (issue 13): never
 
 # --- authority (every agent)

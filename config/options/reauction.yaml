@@ -1,10 +1,12 @@
-# issue 13: the preset with re-auction on (thesis B.2.6), as the preset was before it was switched off.
+# issue 13: the mode:=improved preset (config/improved.yaml) with re-auction on (thesis B.2.6).
 arbitration: bid
 bid_rule: finish_time
 award: self_claim
 release_per_round: 0
 task_rate: 2.0
+rebroadcast_rate: 2.0
 bid_period: 4.0
 auction_period: 1.0
 contact_fade: 10.0
-seed_plan: 30.0
+seed_plan: 120.0
+reauction: true

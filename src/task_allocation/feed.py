@@ -134,6 +134,12 @@ class TaskFeed:
             return task_id not in self._completed
         return any(self._matters(child) for child in task.children)
 
+    def has_unsent(self):
+        """True while a task released or changed and still mattering has not been sent yet."""
+        while self._unsent and not self._matters(self._unsent[0]):
+            self._unsent.popleft()
+        return bool(self._unsent)
+
     def next_broadcast(self):
         """The id of the next Task message to send, or None when nothing needs sending."""
         while self._unsent:

@@ -10,7 +10,8 @@ completion every 48 s for 15 minutes and no copy reached BASE. Drawing each gap 
 network protocols do with their timers.
 
 ``Jitter(period, jitter, key)``: ``key`` seeds the draws (e.g. "<seed>/<agent>/<node>"), so a run
-is repeatable as far as ROS scheduling allows. ``next_delay()`` -> seconds until the next send.
+is repeatable as far as ROS scheduling allows. ``next_delay(period=None)`` -> seconds until the
+next send (``period`` replaces the mean for this gap only; the draw sequence is the same).
 """
 import random
 import zlib
@@ -24,5 +25,6 @@ class Jitter:
         self.jitter = check('jitter', jitter, float, low=0.0, high=1.0, high_open=True)
         self._rng = random.Random(zlib.crc32(str(key).encode()))
 
-    def next_delay(self):
-        return self.period * self._rng.uniform(1.0 - self.jitter, 1.0 + self.jitter)
+    def next_delay(self, period=None):
+        mean = self.period if period is None else period
+        return mean * self._rng.uniform(1.0 - self.jitter, 1.0 + self.jitter)

@@ -331,7 +331,9 @@ def test_conflicts_and_wrong_winners(analysed):
     assert first['logged_at'] == ['BASE', 'robot1', 'robot2'] and first['first_time'] == T0 + 2.0
     tasks = {t['task']: t for t in c['tasks']}
     assert tasks[5] == {'task': 5, 'final_owner': 'robot2', 'events': 2, 'wrong': True,
-                        'beaten': [{'robot': 'robot1', 'final_bid': 2.5, 'robot_bid': 3.0}]}
+                        'beaten': [{'robot': 'robot1', 'final_bid': 2.5, 'robot_bid': 3.0}],
+                        'ended_bid': None, 'wrong_final': True}     # no own decision recorded: 8.4's verdict
+    assert c['wrong_winners_final'] == 1
     assert tasks[6]['final_owner'] is None and tasks[7]['wrong'] is None
 
 

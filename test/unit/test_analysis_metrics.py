@@ -80,7 +80,34 @@ def test_bids_compared_are_the_bids_of_the_two_decisions_not_the_best_bid_of_the
     got = metrics.conflict_table(conflicts, [_done(30.0, 5, 'r2')])
     assert (got['count'], got['wrong_winners']) == (1, 1)
     assert got['tasks'] == [{'task': 5, 'final_owner': 'r2', 'events': 1, 'wrong': True,
-                             'beaten': [{'robot': 'r1', 'final_bid': 0.2, 'robot_bid': 0.5}]}]
+                             'beaten': [{'robot': 'r1', 'final_bid': 0.2, 'robot_bid': 0.5}],
+                             'ended_bid': None, 'wrong_final': True}]
+
+
+def _held(t, task, robot, bid, decider, stamp):
+    return {'t': t, 'agent': robot, 'task': task, 'status': 'assigned', 'owner': robot,
+            'sender': decider, 'stamp': stamp, 'bid': bid}
+
+
+def test_the_final_decision_count_uses_the_decision_the_final_owner_ended_with():
+    # A pattern of improved-mode Test 4 runs: r1's claim (-316) overturned r3's own weaker claim
+    # (-350); BASE's seed for r3 (-136), late, then replaced r2's claim (-300) and r3 completed
+    # the task holding the seed. 8.4's pair rule compares r3's -350 with r1's -316 (a
+    # wrong winner); the task ended with r3 on -136, better than every other robot's bid.
+    conflicts = [_c(98.8, 'r3', 303, 'r1', 'r3', -316.0, -350.0, wstamp=84.0, lstamp=89.0),
+                 _c(105.9, 'r1', 303, 'r2', 'r1', -300.0, -316.0, wstamp=89.0, lstamp=84.0),
+                 _c(111.0, 'r3', 303, 'r3', 'r2', -136.0, -300.0, wstamp=14.0, lstamp=89.0, wdec='BASE')]
+    statuses = [_held(89.0, 303, 'r3', -350.0, 'r3', 89.0), _held(111.0, 303, 'r3', -136.0, 'BASE', 14.0),
+                _done(150.0, 303, 'r3', agent='r3'), _done(160.0, 303, 'r3')]
+    got = metrics.conflict_table(conflicts, statuses)
+    assert (got['wrong_winners'], got['wrong_winners_final']) == (1, 0)
+    assert got['tasks'][0]['ended_bid'] == -136.0
+    # Had r3 completed while still holding its own claim, both counts call it wrong.
+    got = metrics.conflict_table(conflicts, statuses[:1] + statuses[2:])
+    assert (got['wrong_winners'], got['wrong_winners_final']) == (1, 1)
+    # A decision accepted after the completion report does not count.
+    late = statuses[:1] + [_done(100.0, 303, 'r3', agent='r3')] + [statuses[1], statuses[3]]
+    assert metrics.conflict_table(conflicts, late)['wrong_winners_final'] == 1
 
 
 def test_a_flip_flop_that_ends_with_the_better_bidder_is_no_wrong_winner():

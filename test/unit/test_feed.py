@@ -91,3 +91,16 @@ def test_add_branch_resends_the_root_and_releases_by_the_same_rule():
     with pytest.raises(MissionError, match='task 10: duplicate id'):
         f.add_branch([{'id': 10, 'weight': 1.0, 'position': [0, 0, -5]}], 50.0)
     assert 10 in f.tree.tasks and f.tree.tasks[0].children == (1, 2, 4)
+
+
+def test_has_unsent_until_every_new_task_went_out_once():
+    f = feed(per_round=0)
+    assert not f.has_unsent()
+    f.release_round(0, 0.0)
+    for _ in range(8):
+        f.next_broadcast()
+        assert f.has_unsent()
+    f.next_broadcast()
+    assert not f.has_unsent()
+    f.add_branch([{'id': 40, 'weight': 1.0, 'position': [6, 0, -5]}], 5.0)   # the root changed
+    assert f.has_unsent()

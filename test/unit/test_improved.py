@@ -211,6 +211,26 @@ def test_self_claim_awards_one_own_task_per_round():
     assert base.decide(3) == {}
 
 
+def test_claim_below_claims_only_while_the_robot_holds_fewer_tasks():
+    """claim_below = 2: with one own task robot1 still claims, with two it waits."""
+    view = {10: ((0, 0, 0), 1.0), 11: ((1, 0, 0), 1.0)}
+    held = {}
+    auc = Auctioneer('robot1', award='self_claim', claim_below=2)
+    auc.tasking.market = lambda: view
+    auc.tasking.assigned_to = lambda owner: dict(held) if owner == 'robot1' else {}
+    auc.book.add(Bid(10, 'robot1', -5.0, 3, 1.0))
+    auc.book.add(Bid(11, 'robot1', -4.0, 3, 1.0))
+    held[20] = ((5, 0, 0), 1.0)
+    assert list(auc.decide(3)) == [11]
+    held[21] = ((6, 0, 0), 1.0)
+    assert auc.decide(3) == {}
+    off = Auctioneer('robot1', award='self_claim')          # 0 = off: the count does not matter
+    off.tasking.market = lambda: view
+    off.tasking.assigned_to = lambda owner: dict(held)
+    off.book.add(Bid(10, 'robot1', -5.0, 3, 1.0))
+    assert list(off.decide(3)) == [10]
+
+
 def test_one_per_bidder_gives_each_robot_one_task():
     auc = Auctioneer('BASE', award='one_per_bidder')
     view = {10: ((0, 0, 0), 1.0), 11: ((1, 0, 0), 1.0)}
@@ -256,6 +276,19 @@ def test_improved_yaml_keys_are_options_of_the_faithful_configs():
     assert faithful['arbitration'] == 'authority' and faithful['bid_rule'] == 'utility'
     assert faithful['award'] == 'per_task' and faithful['contact_fade'] == 0.0
     assert math.isclose(faithful['bid_period'], 15.0)
+
+
+def test_option_files_hold_options_and_reauction_is_the_preset_with_reauction_on():
+    import glob
+    import os
+    from swarm_main.fake_runtime import config
+    faithful = dict(config('mission.yaml'))
+    faithful.update(config('trust.yaml'))
+    for path in glob.glob(os.path.join(os.path.dirname(__file__), '..', '..', 'config', 'options', '*.yaml')):
+        assert set(config(os.path.join('options', os.path.basename(path)))) <= set(faithful), path
+    preset = config('improved.yaml')
+    assert preset['reauction'] is False
+    assert config('options/reauction.yaml') == dict(preset, reauction=True)
 
 
 # -- option 6: battery as a second reward source

@@ -45,6 +45,29 @@ def test_taskfeed_releases_a_round_and_sends_tasks_on_its_timer():
     assert {m.id for m in sent} >= {0, 1, 2} and all(m.sender == 'BASE' for m in sent)
 
 
+def send_times(ctx):
+    return [t for t, topic, _ in ctx.publications if topic == ctx.resolve('out/task')]
+
+
+def test_taskfeed_resend_rate_slows_only_the_round_robin():
+    """resend_rate (issue 13): new tasks at task_rate, then re-sends at resend_rate; 0 = task_rate."""
+    params = {'release_per_round': 0, 'task_rate': 2.0, 'send_jitter': 0.0}
+    runs = {}
+    for resend in (0.0, 0.5):
+        ctx, node = make('taskfeed', agent='BASE', private=dict(params, resend_rate=resend))
+        ctx.deliver('/Biddingstate', String(data='bidding 0'))
+        ctx.advance(60.0)
+        runs[resend] = send_times(ctx)
+    tasks = len(TREE.tasks)
+    fast, slow = runs[0.0], runs[0.5]
+    assert len(fast) == 120                                    # 2 Hz throughout
+    assert slow[0] == pytest.approx(0.5)                     # the first send is not a re-send
+    gaps = [b - a for a, b in zip(slow, slow[1:])]
+    assert gaps[:tasks - 1] == pytest.approx([0.5] * (tasks - 1))    # every task once at 2 Hz
+    assert gaps[tasks:] == pytest.approx([2.0] * len(gaps[tasks:]))  # then 0.5 Hz
+    assert len(slow) < tasks + 60 * 0.5
+
+
 def test_taskfeed_rejects_a_bad_branch_and_accepts_a_good_one():
     ctx, _ = make('taskfeed', agent='BASE')
     ctx.deliver('add_branch', String(data='- {id: 0, weight: 1.0}'))      # duplicate id

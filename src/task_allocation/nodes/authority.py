@@ -20,7 +20,8 @@ Publishes:  taskstatus (TaskStatus: every accepted decision, completion and rele
   out/taskstatus (TaskStatus), conflict (adaptive_autonomy/Conflict)
 Parameters (config/mission.yaml): ~rebroadcast_rate (Hz sim), ~send_jitter (0..1),
   ~recent_count (int >= 0), ~allow_self_refresh (bool), ~max_tasks, ~arbitration (authority =
-  thesis; bid = one total order, best bid first; mode:=improved may override it), ~authority
+  thesis; bid = one total order, best bid first; mode:=improved may override it and
+  rebroadcast_rate), ~authority
   (claimed = thesis: a received decision carries its decider's PageRank as the decider claims it;
   receiver (issue 14, the bound of selfish strategy (d)): this agent's own PageRank of the
   decider, from pageranks, 0 if unknown, replaces the claimed one); agent_name,
@@ -71,7 +72,7 @@ class Authority(object):
         self.liveness = liveness if self.recovery else None
         if self.recovery:
             self.core.decider_silent = lambda agent: agent != self.agent and liveness.silent(agent, ctx.now())
-        self.jitter = Jitter(1.0 / ctx.param('~rebroadcast_rate', low=0.0, low_open=True),
+        self.jitter = Jitter(1.0 / option(ctx, 'rebroadcast_rate', low=0.0, low_open=True),
                              ctx.param('~send_jitter', low=0.0, high=1.0, high_open=True),
                              jitter_key(ctx, self.agent, 'authority'))
         self.drops = DropCounter(ctx)

@@ -6,7 +6,9 @@ Releases tasks by auction round (task_allocation.feed: meta-tasks with their par
 ~release_per_round simple tasks per meta-task per round, 0 = all at once) and sends them at
 ~task_rate (each gap jittered by +-~send_jitter, task_allocation.jitter), new ones first, then
 round-robin until their completion has reached BASE, because the channel is lossy; every second
-send is a task still open on the market, as far as BASE knows. The operator can add a branch
+send is a task still open on the market, as far as BASE knows. With ~resend_rate > 0 (issue 13
+option) the round-robin re-sends go at that rate instead, new and changed tasks still at
+~task_rate. The operator can add a branch
 under the root while the mission runs (graceful human intervention, 7.6).
 
 Subscribes: /Biddingstate (std_msgs/String: a new round releases tasks),
@@ -20,8 +22,9 @@ Publishes:  out/task and task (adaptive_autonomy/Task: to the swarm and to BASE'
   mission_tree (std_msgs/String, latched: the whole tree as mission-file YAML, again after a branch)
 Parameters: ~mission (path; default /scenario/mission, set by scenario.launch's `mission` arg),
   config/mission.yaml: ~area ([[xmin, ymin, zmin], [xmax, ymax, zmax]] m), ~release_per_round
-  (int >= 0), ~task_rate (Hz sim), ~send_jitter (0..1) (mode:=improved may override
-  release_per_round and task_rate, swarm_main.modes); agent_name, /scenario/seed
+  (int >= 0), ~task_rate (Hz sim), ~resend_rate (Hz sim, 0 = task_rate), ~send_jitter (0..1)
+  (mode:=improved may override release_per_round, task_rate and resend_rate, swarm_main.modes);
+  agent_name, /scenario/seed
 """
 import yaml
 from std_msgs.msg import String
@@ -60,6 +63,8 @@ class TaskFeed(object):
         self.jitter = Jitter(1.0 / option(ctx, 'task_rate', low=0.0, low_open=True),
                              ctx.param('~send_jitter', low=0.0, high=1.0, high_open=True),
                              jitter_key(ctx, self.agent, 'taskfeed'))
+        resend_rate = option(ctx, 'resend_rate', low=0.0)
+        self.resend_period = 1.0 / resend_rate if resend_rate > 0.0 else None
         self.out_pub = ctx.publisher('out/task', Task, queue_size=10)
         self.local_pub = ctx.publisher('task', Task, queue_size=50)
         self.branch_pub = ctx.publisher('branch_added', String, queue_size=10)
@@ -105,7 +110,9 @@ class TaskFeed(object):
         self.tree_pub.publish(String(data=mission_text(self.feed.tree)))
 
     def schedule(self):
-        self.ctx.timer(self.jitter.next_delay(), self.on_timer, oneshot=True)
+        # Before the first release nothing is a re-send: the first tasks go out at task_rate.
+        resend = self.resend_period is not None and bool(self.feed.released()) and not self.feed.has_unsent()
+        self.ctx.timer(self.jitter.next_delay(self.resend_period if resend else None), self.on_timer, oneshot=True)
 
     def on_timer(self, _now):
         self.schedule()
