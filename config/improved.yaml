@@ -13,8 +13,9 @@ rebroadcast_rate: 2.0       # authority: TaskStatus re-sends per second (thesis 
 bid_period: 4.0             # biddingstate: s, bidding phase of a round
 auction_period: 1.0         # biddingstate: s, auction phase of a round
 contact_fade: 10.0          # trust: s, trust fades to 0 over this long after the contact timeout
-seed_plan: 120.0            # auction: BASE pre-assigns its market (central min-max insertion) while it holds
-                            # a state <= 120 s old of every robot; robots claim a task only after 120 s on
-                            # their market, so the seed normally reaches them first (Test 4: up to ~100 s)
+seed_plan: 30.0             # auction: BASE pre-assigns its market (central min-max insertion) while it holds
+                            # a state <= 30 s old of every robot (everyone in contact)
+seed_wait: 120.0            # auction: robots claim a task only after 120 s on their market, so the seed
+                            # normally reaches them first (Test 4: up to ~100 s over lossy, saturated links)
 reauction: false            # auction: no re-auction; most wrong winners left (8.4 counting) were tasks
                             # re-auctioned after a conflict, and self_claim rounds balance the load

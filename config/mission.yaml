@@ -42,6 +42,8 @@ claim_contact: 0.0      # s: 0 = off (thesis); > 0 (issue 13, adaptive autonomy,
 seed_plan: 0.0          # s: 0 = off (thesis); > 0 (issue 13, BASE pre-assignment): while BASE holds a state
                         # of every robot this fresh it allocates its market centrally (min-max insertion),
                         # and an auction decides a task only after it has been on its market this long
+seed_wait: 0.0          # s: with seed_plan, how long a task waits on a robot's market for a seed before
+                        # the robot may claim it; 0 = seed_plan
 claim_below: 0          # 0 = off (thesis); N > 0 (issue 13, award self_claim): a robot claims a new task
                         # only while it holds fewer than N unfinished ones (1 = only when idle), so
                         # BASE's seeds, slow over a lossy channel, have longer to arrive first

@@ -8,5 +8,6 @@ rebroadcast_rate: 2.0
 bid_period: 4.0
 auction_period: 1.0
 contact_fade: 10.0
-seed_plan: 120.0
+seed_plan: 30.0
+seed_wait: 120.0
 reauction: true

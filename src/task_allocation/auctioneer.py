@@ -41,9 +41,12 @@ the accepted TaskStatus records of the agent's own authority check):
   BASE knows it; ``seed(now, bid_of)`` gives {task: (robot, bid)}, the bid being what that robot
   would bid for its route (``bid_of(length, now)``), so a robot's own later claim meets the seed
   in the authority check's total order on equal terms. Every auction (a robot's self_claim) decides a
-  task only once it has been on its market for ``seed_plan`` s, so that BASE's seed, sent at
+  task only once it has been on its market for ``seed_wait`` s (0 = ``seed_plan``; a separate
+  option because on a lossy channel a seed takes longer to arrive than BASE may go without news of
+  a robot: with 120 s for both, BASE seeded a lost robot's released task to it again), so that BASE's seed, sent at
   once, normally arrives before the robot claims; a task no seed reached is then claimed as
-  without the option (the auction corrects the plan).
+  without the option (the auction corrects the plan). The wait counts from the task's first time
+  on the market: a task released later (re-auction, recovery) is claimed without waiting again.
 * ``reauction_query(bid)``: True when a received bid from another robot is for a task this
   agent owns and is higher than any bid already checked for that (round, task); the node then
   asks its CostToSell service and releases the task if ``auction.should_reauction`` says so
@@ -62,7 +65,7 @@ AWARDS = ('per_task', 'one_per_bidder', 'self_claim', 'base_sequential')
 
 class Auctioneer:
     def __init__(self, self_id, max_outbox=50, max_tasks=4096, award='per_task', base='BASE',
-                 claim_contact=0.0, peers=(), seed_plan=0.0, claim_below=0):
+                 claim_contact=0.0, peers=(), seed_plan=0.0, claim_below=0, seed_wait=0.0):
         if award not in AWARDS:
             raise ValueError('award must be one of %s, got %r' % (', '.join(AWARDS), award))
         self.self_id = self_id
@@ -72,6 +75,7 @@ class Auctioneer:
         self.peers = sorted(p for p in peers if p != self_id)
         self._heard = {}               # peer -> last time a trust packet of it arrived
         self.seed_plan = float(seed_plan)
+        self.seed_wait = float(seed_wait) if seed_wait > 0.0 else self.seed_plan
         self.claim_below = int(claim_below)
         self._positions = {}           # robot -> (position, stamp of its newest state), seeding
         self._on_market = {}           # task -> time this agent first saw it on its market
@@ -141,8 +145,11 @@ class Auctioneer:
                 out[task] = winner
         if self.seed_plan > 0.0 and now is not None:
             market = self.tasking.market()
-            self._on_market = {t: self._on_market.get(t, now) for t in market}
-            out = {t: b for t, b in out.items() if now - self._on_market[t] >= self.seed_plan}
+            # The first time only: a task back on the market after a release (recovery of a
+            # lost robot's tasks) gets no new seed, so it is not held again.
+            for t in market:
+                self._on_market.setdefault(t, now)
+            out = {t: b for t, b in out.items() if now - self._on_market[t] >= self.seed_wait}
         if self.award == 'self_claim':
             if self.claim_contact > 0.0 and now is not None and not self.in_contact_with_all(now):
                 return {}

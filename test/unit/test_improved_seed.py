@@ -134,10 +134,25 @@ def test_with_seed_plan_a_robot_claims_a_task_only_after_it_waited_on_the_market
     assert auc.decide(0, 4.0) == {}        # first seen on the market at 4 s
     assert auc.decide(1, 9.0) == {}
     assert list(auc.decide(2, 14.0)) == [10]
+    # Decided, off the market, then released at 40 s: back on the market it is claimed at once.
+    auc.tasking.market = lambda: {}
+    assert auc.decide(3, 19.0) == {}
+    auc.tasking.market = lambda: _view({10: (1.0, 0.0, -5.0)})
+    auc.book.add(Bid(10, 'robot1', -6.0, 8, 40.0))
+    assert list(auc.decide(8, 40.0)) == [10]
     plain = Auctioneer('robot1', award='self_claim', base='BASE', peers=ROBOTS)
     plain.tasking.market = lambda: _view({10: (1.0, 0.0, -5.0)})
     plain.book.add(Bid(10, 'robot1', -5.0, 0, 4.0))
     assert list(plain.decide(0, 4.0)) == [10]
+
+
+def test_seed_wait_sets_the_wait_apart_from_the_freshness_of_seeding():
+    auc = Auctioneer('robot1', award='self_claim', base='BASE', peers=ROBOTS, seed_plan=10.0, seed_wait=20.0)
+    auc.tasking.market = lambda: _view({10: (1.0, 0.0, -5.0)})
+    for rnd, t in ((0, 4.0), (2, 14.0), (4, 24.0)):
+        auc.book.add(Bid(10, 'robot1', -5.0, rnd, t))
+    assert auc.decide(0, 4.0) == {} and auc.decide(2, 14.0) == {}     # 10 s would have claimed here
+    assert list(auc.decide(4, 24.0)) == [10]
 
 
 def _state(robot, x, y, t):

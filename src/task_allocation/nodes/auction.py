@@ -22,7 +22,7 @@ Parameters (config/mission.yaml): ~relay_rate (Hz sim), ~send_jitter (0..1), ~ma
   robot claims only while it holds fewer than N unfinished tasks), ~reauction (bool, true = thesis),
   ~seed_plan (s, 0 = off; > 0: BASE also subscribes states (adaptive_autonomy/StateRelay) and
   pre-assigns its market while every robot's state is that fresh, and every auction decides a
-  task only after it has been on its market that long; auctioneer.py), with ~bid_rule and
+  task only after it has been on its market that long, or ~seed_wait s if > 0; auctioneer.py), with ~bid_rule and
   ~bid_speed giving the seeds' bids; mode:=improved may override these;
   agent_name, /scenario/seed
 """
@@ -59,7 +59,8 @@ class Auction(object):
                                option(ctx, 'award', kind=str, choices=AWARDS), base,
                                option(ctx, 'claim_contact', low=0.0), robots,
                                option(ctx, 'seed_plan', low=0.0),
-                               option(ctx, 'claim_below', kind=int, low=0))
+                               option(ctx, 'claim_below', kind=int, low=0),
+                               option(ctx, 'seed_wait', low=0.0))
         # Seeds carry the bid their robot would make for its route, so they compare with claims.
         bid_rule = option(ctx, 'bid_rule', kind=str, choices=BID_RULES)
         speed = ctx.param('~bid_speed', low=0.0, low_open=True)
