@@ -94,10 +94,13 @@ sensitivity: setup
 	  && echo "sensitivity: $$(( $$(date +%s) - start )) s wall; table at results/sensitivity.md"
 
 ## Issue 13: faithful mode, each option alone and `mode:=improved`, Tests 1-4 (batch, IMPROVED_SEEDS
-## seeds each) -> results/improved/table.md. Long (about an hour of CPU at 20 seeds); not in `make test`.
+## seeds each, JOBS workers) -> results/improved/table.md, and into results/summary.md when `make
+## reproduce` has run. Long (about an hour of CPU at 20 seeds); not in `make test`.
 IMPROVED_SEEDS ?= 0-19
 improved: setup
-	@source build/setup.bash && SEEDS=$(IMPROVED_SEEDS) OUT=results/improved EXTRA=1 bash scripts/improved_table
+	@source build/setup.bash && SEEDS=$(IMPROVED_SEEDS) OUT=results/improved EXTRA=1 JOBS=$(JOBS) bash scripts/improved_table
+	@if [ -d results/test1/seeds ]; then /usr/bin/python3 analysis/summarise_seeds -q results \
+	  && echo "improved: table added to results/summary.md"; fi
 
 ## Issue 12's table: Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
 ## vs RECOVERY, FAULT_SEEDS seeds each (default 20), batch runtime -> results/faults/faults.md.

@@ -356,6 +356,20 @@ def wire_packet_table(results):
             + md_table(['message', 'thesis'] + list(_WIRE_COLUMNS) + ['goal'], rows) + '\n')
 
 
+def improved_mode_table(results):
+    """summary.md's table of issue 13 (analysis.improved_table) from RESULTS/improved, as
+    `make improved` writes it, or a line saying how to make it."""
+    from analysis import improved_table
+    head = '## Improved mode against the faithful mode (issue 13)\n\n'
+    folder = os.path.join(results, 'improved')
+    data = improved_table.table(folder) if os.path.isdir(folder) else {}
+    if not data:
+        return head + '_No improved/: `make improved` runs the faithful mode, each option and the preset._\n'
+    return (head + 'Batch, default mission, 3 AUVs; mission time relative to the %.1f s centralised plan; '
+            'wrong winners by thesis 8.4 and by the decision each task ended with (README, Improved mode).\n\n'
+            % improved_table.REFERENCE + improved_table.markdown(data))
+
+
 def _headline(tree, desc, tests):
     def cell(t, k, digits=3):
         d = desc[t][k]
@@ -440,7 +454,8 @@ def summarise(results, out_md=None, out_json=None, figdir=None, tests=TESTS, fro
         box_figure(smp, key, ylabel, os.path.join(figdir, fname), tests, title)
         figures[key] = os.path.relpath(os.path.join(figdir, fname), os.path.dirname(os.path.abspath(out_md)))
     with open(out_md, 'w') as f:
-        f.write(render(tree, smp, desc, rows, figures, tests) + '\n' + wire_packet_table(results))
+        f.write(render(tree, smp, desc, rows, figures, tests) + '\n' + wire_packet_table(results) + '\n'
+                + improved_mode_table(results))
     doc = {'schema': SCHEMA,
            'stats': {'resamples': stats.RESAMPLES, 'seed': stats.SEED, 'level': stats.LEVEL,
                      'interval': 'percentile bootstrap of the median (of the mean for shares)'},

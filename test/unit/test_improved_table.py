@@ -40,3 +40,14 @@ def test_markdown_has_one_line_per_config_and_test(tmp_path):
     assert [l.split('|')[1:3] for l in lines[2:]] == [[' faithful ', ' test1 '], [' improved ', ' test1 '],
                                                       [' improved ', ' test4 ']]
     assert '| 1.00 |' in lines[2] and '| 0 / 0 | 0 |' in lines[2]
+
+
+def test_summary_md_carries_the_table_when_make_improved_ran(tmp_path):
+    import json
+    from analysis import multiseed
+    assert 'make improved' in multiseed.improved_mode_table(str(tmp_path))
+    folder = tmp_path / 'improved' / 'improved' / 'test4' / 'seed0'
+    folder.mkdir(parents=True)
+    (folder / 'metrics.json').write_text(json.dumps(_m(True, 240.8, 0, 0, 0, 0, 2400, 24)))
+    md = multiseed.improved_mode_table(str(tmp_path))
+    assert '| improved | test4 | 1 | 1.00 | 240.8' in md and 'make improved' not in md
