@@ -6,8 +6,9 @@ Reads DIR/<config>/<test>/seed<N>/metrics.json (as ``scripts/improved_table`` wr
 batch runner) and gives per config and test: seeds, share verified, mission time (the verdict's;
 median and 95 % percentile-bootstrap CI, analysis.stats) and its ratio to REFERENCE, conflicts
 and wrong winners (thesis 8.4 counting, analysis.metrics.conflict_table: sum and the largest
-seed; and beside it the count by the decision each task ended with, ``wrong_winners_final``), duplicate completions (tasks completed by 2+ robots, median and largest) and bytes offered
-to the channel per task completed (median).
+seed; beside it the count by the decision each task ended with, ``wrong_winners_final``),
+duplicate completions (tasks completed by 2+ robots, median and largest) and bytes offered to the
+channel per task completed (median).
 """
 import glob
 import json

@@ -161,10 +161,19 @@ def final_owners(statuses, base='BASE'):
     return out
 
 
-def _ended_bid(statuses, task, robot):
-    """Bid of the decision for `robot` that `robot`'s own table held for `task` when it reported
-    it completed (the last accepted 'assigned' record before its completion), or None."""
-    own = sorted((s for s in statuses if s['agent'] == robot and int(s['task']) == task), key=lambda s: s['t'])
+def _by_agent_and_task(statuses):
+    """{(agent, task): that agent's records of the task in time order}."""
+    out = {}
+    for s in sorted(statuses, key=lambda s: s['t']):
+        out.setdefault((s['agent'], int(s['task'])), []).append(s)
+    return out
+
+
+def _ended_bid(own):
+    """Bid of the decision for the robot whose own records of a task are `own` (time order) that
+    its table held when it reported the task completed (the last accepted 'assigned' record for
+    itself before its completion), or None."""
+    robot = own[0]['agent'] if own else None
     done = next((s['t'] for s in own if s['status'] == 'completed' and (s['owner'] or s['sender']) == robot), None)
     held = [s for s in own if s['status'] == 'assigned' and s['owner'] == robot
             and (done is None or s['t'] <= done) and s.get('bid') is not None]
@@ -209,6 +218,7 @@ def conflict_table(conflicts, statuses, base='BASE'):
     for r in rows:
         r['logged_at'] = sort_agents(r['logged_at'])
     finals = final_owners(statuses, base)
+    own_records = _by_agent_and_task(statuses) if rows else {}
     tasks = []
     for task in sorted({r['task'] for r in rows}):
         task_rows = [r for r in rows if r['task'] == task]
@@ -229,7 +239,7 @@ def conflict_table(conflicts, statuses, base='BASE'):
             entry['beaten'] = [{'robot': o, 'final_bid': fb, 'robot_bid': ob}
                                for o, (_, fb, ob) in sorted(latest.items(), key=lambda kv: agent_key(kv[0]))]
             entry['wrong'] = any(b['final_bid'] < b['robot_bid'] for b in entry['beaten'])
-            entry['ended_bid'] = _ended_bid(statuses, task, final)
+            entry['ended_bid'] = _ended_bid(own_records.get((final, task), []))
             entry['wrong_final'] = entry['wrong'] if entry['ended_bid'] is None else \
                 any(entry['ended_bid'] < b['robot_bid'] for b in entry['beaten'])
         tasks.append(entry)

@@ -19,7 +19,7 @@ import logging
 import os
 import re
 
-from analysis import claims, stats
+from analysis import claims, improved_table, stats
 from analysis.report import (PACKET_FORMAT_NOTE, THESIS_CONFLICTS, THESIS_PACKET_BYTES,
                              THESIS_TRUST_BPS, THESIS_WRONG_WINNERS, fmt, md_table)
 
@@ -359,7 +359,6 @@ def wire_packet_table(results):
 def improved_mode_table(results):
     """summary.md's table of issue 13 (analysis.improved_table) from RESULTS/improved, as
     `make improved` writes it, or a line saying how to make it."""
-    from analysis import improved_table
     head = '## Improved mode against the faithful mode (issue 13)\n\n'
     folder = os.path.join(results, 'improved')
     data = improved_table.table(folder) if os.path.isdir(folder) else {}

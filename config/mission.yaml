@@ -44,9 +44,6 @@ seed_plan: 0.0          # s: 0 = off (thesis); > 0 (issue 13, BASE pre-assignmen
                         # and an auction decides a task only after it has been on its market this long
 seed_wait: 0.0          # s: with seed_plan, how long a task waits on a robot's market for a seed before
                         # the robot may claim it; 0 = seed_plan
-claim_below: 0          # 0 = off (thesis); N > 0 (issue 13, award self_claim): a robot claims a new task
-                        # only while it holds fewer than N unfinished ones (1 = only when idle), so
-                        # BASE's seeds, slow over a lossy channel, have longer to arrive first
 reauction: true         # true: re-auction when a bid beats CostToSell (thesis B.2.6); false (issue 13): never
 
 # --- authority (every agent)

@@ -49,6 +49,16 @@ def _check_common(sender, pairs, known_agents, max_len):
     return ''
 
 
+def _number_reason(value):
+    """'' for a finite number >= 0, else the reason it is not one."""
+    value = _as_float(value)
+    if value is None:
+        return NOT_A_NUMBER
+    if not math.isfinite(value):
+        return NON_FINITE
+    return NEGATIVE if value < 0.0 else ''
+
+
 def validate_idvals(sender, pairs, known_agents=None, max_len=64):
     """Check an IdValArray from `sender` given as a list of (id, value) pairs.
 
@@ -60,13 +70,9 @@ def validate_idvals(sender, pairs, known_agents=None, max_len=64):
     if reason:
         return False, reason
     for _, value in pairs:
-        value = _as_float(value)
-        if value is None:
-            return False, NOT_A_NUMBER
-        if not math.isfinite(value):
-            return False, NON_FINITE
-        if value < 0.0:
-            return False, NEGATIVE
+        reason = _number_reason(value)
+        if reason:
+            return False, reason
     return True, ''
 
 
@@ -81,13 +87,9 @@ def validate_stamps(sender, pairs, known_agents=None, max_len=64, now=None, max_
     if reason:
         return False, reason
     for _, stamp in pairs:
-        stamp = _as_float(stamp)
-        if stamp is None:
-            return False, NOT_A_NUMBER
-        if not math.isfinite(stamp):
-            return False, NON_FINITE
-        if stamp < 0.0:
-            return False, NEGATIVE
-        if now is not None and stamp > float(now) + max_future:
+        reason = _number_reason(stamp)
+        if reason:
+            return False, reason
+        if now is not None and _as_float(stamp) > float(now) + max_future:
             return False, IN_FUTURE
     return True, ''

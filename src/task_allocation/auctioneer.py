@@ -29,11 +29,6 @@ the accepted TaskStatus records of the agent's own authority check):
   robot that has not heard every other robot (a trust packet) within the last ``claim_contact`` s
   is on its own: it finishes the tasks it has but claims no new ones (``decide(round, now)``
   returns nothing), because a claim nobody can hear is how two robots end up doing one task.
-* **Claim when nearly idle (option ``claim_below`` = N > 0, issue 13).** With self_claim, a
-  robot claims a new task only while it holds fewer than N unfinished tasks (its own view). On a
-  lossy channel BASE's seeds take minutes to reach every robot (Test 4); a busy robot that claims
-  a task whose seed is still on its way makes a conflict the seed's robot may lose after it has
-  driven there. A robot with work in hand loses nothing by waiting.
 * **Seeding (option ``seed_plan`` > 0, issue 13 option 4, thesis 9.3).** BASE's auction, while
   it holds a state of every robot at most ``seed_plan`` s old (everyone in contact), allocates
   every task on its market at each auction phase by a central sequential insertion on the robots'
@@ -65,7 +60,7 @@ AWARDS = ('per_task', 'one_per_bidder', 'self_claim', 'base_sequential')
 
 class Auctioneer:
     def __init__(self, self_id, max_outbox=50, max_tasks=4096, award='per_task', base='BASE',
-                 claim_contact=0.0, peers=(), seed_plan=0.0, claim_below=0, seed_wait=0.0):
+                 claim_contact=0.0, peers=(), seed_plan=0.0, seed_wait=0.0):
         if award not in AWARDS:
             raise ValueError('award must be one of %s, got %r' % (', '.join(AWARDS), award))
         self.self_id = self_id
@@ -76,7 +71,6 @@ class Auctioneer:
         self._heard = {}               # peer -> last time a trust packet of it arrived
         self.seed_plan = float(seed_plan)
         self.seed_wait = float(seed_wait) if seed_wait > 0.0 else self.seed_plan
-        self.claim_below = int(claim_below)
         self._positions = {}           # robot -> (position, stamp of its newest state), seeding
         self._on_market = {}           # task -> time this agent first saw it on its market
         self.max_outbox = max_outbox
@@ -152,8 +146,6 @@ class Auctioneer:
             out = {t: b for t, b in out.items() if now - self._on_market[t] >= self.seed_wait}
         if self.award == 'self_claim':
             if self.claim_contact > 0.0 and now is not None and not self.in_contact_with_all(now):
-                return {}
-            if self.claim_below > 0 and len(self.tasking.assigned_to(self.self_id)) >= self.claim_below:
                 return {}
             own = [(b.value, -task) for task, b in out.items() if b.bidder == self.self_id]
             if not own:

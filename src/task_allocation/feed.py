@@ -142,10 +142,8 @@ class TaskFeed:
 
     def next_broadcast(self):
         """The id of the next Task message to send, or None when nothing needs sending."""
-        while self._unsent:
-            task_id = self._unsent.popleft()
-            if self._matters(task_id):
-                return task_id
+        if self.has_unsent():
+            return self._unsent.popleft()
         self._calls += 1
         open_tasks = self.open_tasks() if self._calls % 2 == 0 else []
         if open_tasks:

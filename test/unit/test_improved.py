@@ -211,26 +211,6 @@ def test_self_claim_awards_one_own_task_per_round():
     assert base.decide(3) == {}
 
 
-def test_claim_below_claims_only_while_the_robot_holds_fewer_tasks():
-    """claim_below = 2: with one own task robot1 still claims, with two it waits."""
-    view = {10: ((0, 0, 0), 1.0), 11: ((1, 0, 0), 1.0)}
-    held = {}
-    auc = Auctioneer('robot1', award='self_claim', claim_below=2)
-    auc.tasking.market = lambda: view
-    auc.tasking.assigned_to = lambda owner: dict(held) if owner == 'robot1' else {}
-    auc.book.add(Bid(10, 'robot1', -5.0, 3, 1.0))
-    auc.book.add(Bid(11, 'robot1', -4.0, 3, 1.0))
-    held[20] = ((5, 0, 0), 1.0)
-    assert list(auc.decide(3)) == [11]
-    held[21] = ((6, 0, 0), 1.0)
-    assert auc.decide(3) == {}
-    off = Auctioneer('robot1', award='self_claim')          # 0 = off: the count does not matter
-    off.tasking.market = lambda: view
-    off.tasking.assigned_to = lambda owner: dict(held)
-    off.book.add(Bid(10, 'robot1', -5.0, 3, 1.0))
-    assert list(off.decide(3)) == [10]
-
-
 def test_one_per_bidder_gives_each_robot_one_task():
     auc = Auctioneer('BASE', award='one_per_bidder')
     view = {10: ((0, 0, 0), 1.0), 11: ((1, 0, 0), 1.0)}

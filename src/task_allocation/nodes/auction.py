@@ -18,8 +18,7 @@ Uses:       CostToSell (adaptive_autonomy/Cost) of this agent's bidding (robots;
 Parameters (config/mission.yaml): ~relay_rate (Hz sim), ~send_jitter (0..1), ~max_outbox,
   ~max_tasks, ~service_timeout (wall s), ~award (per_task = thesis, one_per_bidder, self_claim,
   base_sequential), ~claim_contact (s, 0 = off; with > 0 also subscribes in/TrustTable: a robot
-  that has not heard every robot that long claims nothing), ~claim_below (int, 0 = off; N: a
-  robot claims only while it holds fewer than N unfinished tasks), ~reauction (bool, true = thesis),
+  that has not heard every robot that long claims nothing), ~reauction (bool, true = thesis),
   ~seed_plan (s, 0 = off; > 0: BASE also subscribes states (adaptive_autonomy/StateRelay) and
   pre-assigns its market while every robot's state is that fresh, and every auction decides a
   task only after it has been on its market that long, or ~seed_wait s if > 0; auctioneer.py), with ~bid_rule and
@@ -59,7 +58,6 @@ class Auction(object):
                                option(ctx, 'award', kind=str, choices=AWARDS), base,
                                option(ctx, 'claim_contact', low=0.0), robots,
                                option(ctx, 'seed_plan', low=0.0),
-                               option(ctx, 'claim_below', kind=int, low=0),
                                option(ctx, 'seed_wait', low=0.0))
         # Seeds carry the bid their robot would make for its route, so they compare with claims.
         bid_rule = option(ctx, 'bid_rule', kind=str, choices=BID_RULES)
