@@ -24,7 +24,8 @@ generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
 
 catkin_package(CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs std_msgs)
 
-# Node executables keep the thesis's node names (misspellings fixed).
+# Every executable is a Python shim over a module (nodes: swarm_runtime.ros_runtime; programs:
+# swarm_runtime.programs, analysis); node executables keep the thesis's node names (misspellings fixed).
 set(NODE_SCRIPTS
   nodes/agent
   nodes/auction
@@ -46,13 +47,13 @@ set(NODE_SCRIPTS
   nodes/trusttimespagerank
   nodes/vehicle_simulator
   nodes/visualizer
-  scripts/run_scenario scripts/replay_play scripts/record_when_ready scripts/faults_table
+  scripts/run_scenario scripts/experiment scripts/replay_play scripts/record_when_ready
+  scripts/faults_table scripts/improved_table
   analysis/analyse_bag analysis/summarise_seeds)
 
 catkin_install_python(PROGRAMS ${NODE_SCRIPTS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(PROGRAMS scripts/improved_table DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -13,33 +13,37 @@ MISSION ?= $(CURDIR)/config/missions/default.yaml
 TIME_LIMIT ?= 3000
 # RUNTIME: live = one process per node (run_scenario); batch = one process, exact sim time (nodes/batch)
 RUNTIME ?= live
-# FAULTS: a fault file (config/faults/*.yaml, format in src/swarm_main/faults.py), empty = none;
-# RECOVERY=true: owner liveness releases a lost robot's tasks (issue 12), default false (thesis)
+# FAULTS: a fault file (config/faults/*.yaml, format in src/swarm_main/world/faults.py), empty = none;
+# RECOVERY=true: owner liveness releases a lost robot's tasks, default false (thesis)
 FAULTS ?=
 RECOVERY ?= false
 SCENARIO_ARGS = duration:=0 agents:=$(AGENTS) seed:=$(SEED) speed:=$(SPEED) mission:=$(MISSION) time_limit:=$(TIME_LIMIT) \
   $(if $(FAULTS),faults:=$(abspath $(FAULTS))) recovery:=$(RECOVERY)
 
-# The variables above are checked before anything is set up or run (src/swarm_main/scenario_args.py):
-# a bad one stops make with one line naming it (make's $(error), status 2).
+# The variables above are checked before anything is set up or run (swarm_runtime.launch_args, by
+# path: its --make checks need no workspace): a bad one stops make with one line naming it (make's
+# $(error), status 2). What needs the workspace (a fault file's entries against the roster) is
+# checked by scripts/experiment, after the workspace is sourced, before anything runs.
 ifneq ($(filter all run reproduce,$(or $(MAKECMDGOALS),all)),)
-VARIABLE_ERROR := $(shell /usr/bin/python3 src/swarm_main/scenario_args.py --make 'TEST=$(TEST)' 'AGENTS=$(AGENTS)' \
-  'SEED=$(SEED)' 'SPEED=$(SPEED)' 'MISSION=$(MISSION)' 'TIME_LIMIT=$(TIME_LIMIT)' 'RUNTIME=$(RUNTIME)')
+VARIABLE_ERROR := $(shell /usr/bin/python3 src/swarm_runtime/launch_args.py --make 'TEST=$(TEST)' 'AGENTS=$(AGENTS)' \
+  'SEED=$(SEED)' 'SPEED=$(SPEED)' 'MISSION=$(MISSION)' 'TIME_LIMIT=$(TIME_LIMIT)' 'RUNTIME=$(RUNTIME)' \
+  'FAULTS=$(FAULTS)' 'RECOVERY=$(RECOVERY)')
 ifneq ($(VARIABLE_ERROR),)
 $(error $(VARIABLE_ERROR))
 endif
 endif
 
-.PHONY: all setup run reproduce sensitivity improved test lint bench clean view replay faults wire
+.PHONY: all setup run reproduce sensitivity improved test test-fast lint bench clean view replay faults wire
 all: run
 
 setup:
 	@bash scripts/setup.sh
 
 ## The main job: thesis Test 2 (or TEST=...) until the mission is verified or TIME_LIMIT sim
-## seconds pass; the bag, figures and report.md land in $(OUT)/.
+## seconds pass; the bag, figures and report.md land in $(OUT)/. Status 0 only for MISSION
+## VERIFIED, 1 not verified (scripts/experiment --help has the others).
 run: setup
-	@RUNTIME=$(RUNTIME) bash scripts/experiment $(TEST) $(OUT) $(SCENARIO_ARGS)
+	@source build/setup.bash && RUNTIME=$(RUNTIME) scripts/experiment $(TEST) $(OUT) $(SCENARIO_ARGS)
 
 ## Tests 1-4 over SEEDS seeds each (default 20) on the batch runtime, JOBS worker processes
 ## (default: every core), then results/summary.md, summary.json and summary_*.png: medians and
@@ -55,10 +59,9 @@ CHECK_COUNTS = for v in 'SEEDS=$(SEEDS)' 'JOBS=$(JOBS)' 'SENS_SEEDS=$(SENS_SEEDS
 	  [[ "$${v\#*=}" =~ ^[1-9][0-9]*$$ ]] || { echo "$$v: valid: a whole number >= 1" >&2; exit 2; }; done
 reproduce: setup
 ifeq ($(LIVE),1)
-	@for t in test1 test2 test3 test4; do \
-	  bash scripts/experiment $$t results/$$t $(SCENARIO_ARGS) || echo "reproduce: $$t ended with status $$?"; \
-	done
-	@/usr/bin/python3 analysis/analyse_bag --summary results results/summary.md
+	@source build/setup.bash && for t in test1 test2 test3 test4; do \
+	  scripts/experiment $$t results/$$t $(SCENARIO_ARGS) || echo "reproduce: $$t ended with status $$?"; \
+	done && rosrun adaptive_autonomy analyse_bag --summary results results/summary.md
 	@echo "reproduce: summary at results/summary.md"
 else
 	@$(CHECK_COUNTS)
@@ -66,7 +69,7 @@ else
 	  rm -rf results/$$t/seeds; \
 	  rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SEEDS) - 1)) out:=results/$$t/seeds $(BATCH_ARGS) \
 	    || echo "reproduce: $$t ended with status $$? (see results/$$t/seeds/seeds.json)"; \
-	done && /usr/bin/python3 analysis/summarise_seeds results \
+	done && rosrun adaptive_autonomy summarise_seeds results \
 	  && echo "reproduce: $(SEEDS) seeds x 4 tests in $$(( $$(date +%s) - start )) s wall; summary at results/summary.md"
 endif
 
@@ -90,36 +93,40 @@ sensitivity: setup
 	    rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SENS_SEEDS) - 1)) set:=$${point#*:} \
 	      out:=results/sensitivity/$${point%%:*}/$$t $(BATCH_ARGS) || echo "sensitivity: $${point%%:*} $$t: status $$?"; \
 	  done; \
-	done && /usr/bin/python3 analysis/summarise_seeds --sensitivity results/sensitivity results/sensitivity.md \
+	done && rosrun adaptive_autonomy summarise_seeds --sensitivity results/sensitivity results/sensitivity.md \
 	  && echo "sensitivity: $$(( $$(date +%s) - start )) s wall; table at results/sensitivity.md"
 
-## Issue 13: faithful mode, each option alone and `mode:=improved`, Tests 1-4 (batch, IMPROVED_SEEDS
+## Improved mode: the faithful mode, each option alone and `mode:=improved`, Tests 1-4 (batch, IMPROVED_SEEDS
 ## seeds each, JOBS workers) -> results/improved/table.md, and into results/summary.md when `make
 ## reproduce` has run. Long (about an hour of CPU at 20 seeds); not in `make test`.
 IMPROVED_SEEDS ?= 0-19
 improved: setup
-	@source build/setup.bash && SEEDS=$(IMPROVED_SEEDS) OUT=results/improved EXTRA=1 JOBS=$(JOBS) bash scripts/improved_table
-	@if [ -d results/test1/seeds ]; then /usr/bin/python3 analysis/summarise_seeds -q results \
+	@source build/setup.bash && SEEDS=$(IMPROVED_SEEDS) OUT=results/improved EXTRA=1 JOBS=$(JOBS) scripts/improved_table
+	@if [ -d results/test1/seeds ]; then source build/setup.bash && rosrun adaptive_autonomy summarise_seeds -q results \
 	  && echo "improved: table added to results/summary.md"; fi
 
-## Issue 12's table: Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
+## The fault table (owner liveness): Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
 ## vs RECOVERY, FAULT_SEEDS seeds each (default 20), batch runtime -> results/faults/faults.md.
 FAULT_SEEDS ?= 20
 faults: setup
 	@source build/setup.bash && scripts/faults_table seeds:=0-$$(($(FAULT_SEEDS) - 1)) jobs:=$(JOBS) time_limit:=1500 out:=results/faults
 
-## Issue 14's tables: packet sizes of both codecs (also into summary.md), Test 2 ros vs
+## The wire-format tables: packet sizes of both codecs (also into summary.md), Test 2 ros vs
 ## compact+auth, rounding, intruder and selfish agents over WIRE_SEEDS seeds (default 10), batch
 ## runtime, one run at a time -> results/wire/tables.md, packets.json (bags kept: a re-run reuses them).
 WIRE_SEEDS ?= 10
 wire: setup
 	@source build/setup.bash && /usr/bin/python3 bench/bench_wire.py --out results/wire --seeds 0-$$(($(WIRE_SEEDS) - 1))
 
-## Every unit, integration and rostest test; non-zero if any fails.
+## Every unit, integration and rostest test; non-zero if any fails. Each tier's time is printed.
 test: setup
 	@bash scripts/run_tests.sh
 
-## RViz on the live view (issue 15): next to a scenario started with view:=true (export the
+## The edit loop: lint and unit tests only (no ROS master), and the node table's generated files.
+test-fast: setup
+	@bash scripts/run_tests.sh --fast
+
+## RViz on the live view: next to a scenario started with view:=true (export the
 ## ROS_MASTER_URI that run_scenario prints first); `make replay BAG=run.bag` replays a bag into it.
 view: setup
 	@source build/setup.bash && roslaunch adaptive_autonomy view.launch

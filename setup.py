@@ -3,7 +3,8 @@ from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
 setup(**generate_distutils_setup(
-    packages=['swarm_main', 'swarm_main.nodes', 'swarm_main.batch', 'task_allocation', 'task_allocation.nodes',
-              'pagerank_trust', 'pagerank_trust.nodes'],
-    package_dir={'': 'src'},
+    packages=['swarm_runtime', 'swarm_runtime.batch', 'swarm_runtime.programs',
+              'swarm_main', 'swarm_main.channel', 'swarm_main.world', 'swarm_main.nodes',
+              'task_allocation', 'task_allocation.nodes', 'pagerank_trust', 'pagerank_trust.nodes', 'analysis'],
+    package_dir={'': 'src', 'analysis': 'analysis'},
 ))

@@ -2,7 +2,7 @@
 
 ``read_run(path)`` returns a ``RunData`` of lists and dicts; nothing of it refers to ROS types.
 Times are the bag's message times in sim seconds since the clock started: the clock node starts
-sim time at 0 (``swarm_main.simclock``), so a time here is the ROS time the nodes saw, the time
+sim time at 0 (``swarm_main.world.clock_schedule``), so a time here is the ROS time the nodes saw, the time
 the monitor's verdict and log lines give. A bag not on sim time (start above ``WALL_CLOCK``,
 i.e. wall-clock stamps) is timed from its own start instead; ``RunData.time_origin`` says which.
 The recorder may start a few seconds after the clock, so the first message need not be at 0.
@@ -34,7 +34,18 @@ topic                      type                            RunData field
                                                            bags older than those fields
 /<agent>/mission_status    std_msgs/String                 mission_status [(t, text)]
 /scenario                  std_msgs/String (YAML)          scenario (dict or None)
+/scenario/faults           adaptive_autonomy/FaultEvent    faults [record], repeats removed
+/<base>/mission_tree       std_msgs/String (YAML)          mission_tree (the last one, or None)
+/rosout                    rosgraph_msgs/Log               monitor_log [(t, text)]: the mission
+                                                           monitor's lines ("monitor: " cut)
+(every topic)                                              topic_counts {topic: messages}
 =========================  ==============================  ==================================
+
+/scenario is the clock node's YAML description of the run (``swarm_main.nodes.clock``'s
+``scenario_description``: channel, agents, seed, mission, runtime, overrides, the channel's
+limits, and in bags recorded since it carries them mode, options, recovery, faults, codec,
+auth, layout, time_limit). The analysis reads whatever keys it has; a key a bag lacks is "not
+recorded", never a default (``analysis.report.what_ran``).
 """
 import contextlib
 import logging
@@ -57,9 +68,10 @@ _LINK_FIELDS = ('offered_msgs', 'offered_bytes', 'delivered_msgs', 'delivered_by
                 'dropped_msgs', 'dropped_bytes', 'queue_length')
 _LINK_FLOATS = ('mean_latency', 'max_latency', 'distance', 'bps')
 _LINK_CAUSES = ('dropped_loss', 'dropped_range', 'dropped_queue',   # added to LinkStats 2026-12
-                'dropped_fault',                                    # issue 12 (faults)
-                'dropped_bad_tag', 'dropped_unknown_sender', 'dropped_replay',   # issue 14 (wire)
+                'dropped_fault',                                    # faults
+                'dropped_bad_tag', 'dropped_unknown_sender', 'dropped_replay',   # wire format
                 'dropped_sender_mismatch', 'dropped_undecodable')
+MONITOR_PREFIX = 'monitor: '   # task_allocation.nodes.monitor starts every log line with it
 WALL_CLOCK = 1e8   # s: a bag starting later than this (3 years of sim time) is on wall-clock time
 
 
@@ -95,8 +107,12 @@ class RunData:
     state_relays: list = field(default_factory=list)
     scenario: dict = None
     scenario_text: str = None
-    # /scenario/faults (issue 12): {'t', 'kind', 'subject', 'starting', 'index'}, repeats removed
+    # /scenario/faults: {'t', 'kind', 'subject', 'starting', 'index'}, repeats removed
     faults: list = field(default_factory=list)
+    mission_tree: dict = None      # the last /<base>/mission_tree (YAML: name, root, tasks)
+    # The monitor's log lines (/rosout, text after "monitor: "): what it counted and when
+    monitor_log: list = field(default_factory=list)
+    topic_counts: dict = field(default_factory=dict)   # {topic: messages in the bag}
 
 
 def bag_name(path):
@@ -204,7 +220,8 @@ _AGENT_TOPICS = set(_SERIES_TOPICS) | {'odom', 'TrustTable', 'bid', 'conflict', 
 
 def _wanted(topic):
     """Only the topics the analysis uses are deserialised (not the relayed in/ and out/ ones)."""
-    if topic in ('/scenario', '/channel/stats', '/BASE/in/taskstatus', '/BASE/state', '/scenario/faults'):
+    if topic in ('/scenario', '/channel/stats', '/BASE/in/taskstatus', '/BASE/state', '/scenario/faults',
+                 '/rosout', '/BASE/mission_tree'):
         return True
     if _relayed_state(topic):
         return True
@@ -239,9 +256,23 @@ def read_run(path):
         t0 = run.time_origin = start if start > WALL_CLOCK else 0.0
         run.message_count = bag.get_message_count()
         agents = set()
-        topics = [tp for tp in bag.get_type_and_topic_info().topics if _wanted(tp)]
+        info = bag.get_type_and_topic_info().topics
+        run.topic_counts = {tp: int(i.message_count) for tp, i in info.items()}
+        topics = [tp for tp in info if _wanted(tp)]
         for topic, msg, stamp in bag.read_messages(topics=topics):
             t = stamp.to_sec() - t0
+            if topic == '/rosout':   # only the monitor's lines: what BASE counted, before its verdict
+                if msg.msg.startswith(MONITOR_PREFIX):
+                    run.monitor_log.append((t, msg.msg[len(MONITOR_PREFIX):]))
+                continue
+            if topic == '/BASE/mission_tree':
+                try:
+                    tree = yaml.safe_load(msg.data)
+                except yaml.YAMLError as err:
+                    log.warning('/BASE/mission_tree is not valid YAML (%s)', err)
+                    tree = None
+                run.mission_tree = tree if isinstance(tree, dict) else None
+                continue
             if topic == '/scenario':
                 run.scenario_text = msg.data
                 try:

@@ -15,11 +15,28 @@ Rules (stated in the report too):
 * **Duplicates**: a task completed by more than one robot. Each robot is credited, so the
   per-robot counts sum to the tasks completed plus one per extra completion.
 * **Drops by cause**: the LinkStats fields ``dropped_loss``, ``dropped_range``,
-  ``dropped_queue``, and where a run has them (``OPTIONAL_CAUSES``) ``dropped_fault`` (issue 12)
+  ``dropped_queue``, and where a run has them (``OPTIONAL_CAUSES``) ``dropped_fault``
   and the wire format's ``dropped_bad_tag``, ``dropped_unknown_sender``, ``dropped_replay``,
-  ``dropped_sender_mismatch``, ``dropped_undecodable`` (issue 14: frames a receiver rejected).
+  ``dropped_sender_mismatch``, ``dropped_undecodable`` (wire format: frames a receiver rejected).
   An aggregate is known only when every record in it carries the first three and all of them
   sum to its ``dropped_msgs`` (bags recorded before the fields existed give None).
+* **Before the verdict**: BASE's counts (``completions(..., until=verdict time)``) take only the
+  arrivals at or before the monitor's verdict, as the monitor logged them; an arrival during its
+  linger is listed apart (``after_verdict``). With the mission's simple tasks known (the bag's
+  mission tree), arrivals of other tasks are left out as the monitor drops them, and the tasks
+  never done and never reported are named; the gap between the two mission events exists only
+  for a verified mission whose every task was done.
+* **The monitor's log** (``monitor_counts``): its summary lines before or with its verdict
+  ("Completed per robot: ...", "Unfinished tasks: ...", "Mission NAME: d/t simple tasks").
+* **Recorded deliveries** (``recorder_missing``): per relayed topic, the channel's delivered count
+  (last /channel/stats) against the messages the bag holds on the receivers' in/ topics; fewer in
+  the bag means the recorder lost them (a live ``rosbag record`` under load), not the channel.
+* **PageRank floor** (``floor_share``): an agent is at the floor while its own PageRank is within
+  ``FLOOR_TOLERANCE`` of (1-d)/N; share of its time from its first to its last sample, each
+  sample held until the next.
+* **Quantiles over agents** (``agent_quantiles``): above ``figures.MAX_LINES`` agents a figure shows
+  the median and the 10-90 % band over agents at every sample time (each agent's latest value at
+  or before it) and the agents farthest from the median (mean absolute distance).
 """
 import math
 import re
@@ -37,22 +54,29 @@ _MISSION_TIME = re.compile(r'mission time (-?[0-9.]+) s')
 
 # ---------------------------------------------------------------------------- completions
 
-def completions(statuses, base_in, robots, not_before=None):
+def completions(statuses, base_in, robots, not_before=None, until=None, simple=None):
     """When each task was first completed anywhere and when its completion reached BASE.
 
     ``statuses``: records {'t', 'task', 'status', 'owner', 'sender'} of the agents' own
     taskstatus topics; ``base_in``: the same from /BASE/in/taskstatus; ``robots``: names.
     ``not_before``: records earlier than this are only bounds (a recorder that started late
     first hears old news at its start): their times are flagged and kept out of the delays.
+    ``until``: the monitor's verdict time; arrivals at BASE after it are not counted (listed in
+    'after_verdict'). ``simple``: the mission's simple task ids, when known: arrivals of other
+    tasks are not counted (the monitor drops them), and 'unfinished', 'never_done',
+    'done_not_at_base', 'all_done', 'all_at_base' are filled (None without it).
     Returns {'tasks': [{task, done_t, done_by, base_t, base_by, delay, done_bound,
     base_bound}] by task (base_* and delay None if it never reached BASE; *_bound True when
     that time is "at or before"), 'tasks_completed', 'tasks_at_base', 'last_done' and
     'last_at_base' ({task, robot, t} or None), 'gap' (last_at_base.t - last_done.t),
     'delay_mean', 'delay_max' (over tasks with neither time a bound), 'per_robot' {robot:
     {completed, duplicates, at_base, task_ids, duplicate_ids}}, 'completions_sum',
-    'duplicated_tasks'}.
+    'duplicated_tasks', 'after_verdict' [{task, robot, t}], 'simple_tasks' (count or None),
+    'unfinished', 'never_done', 'done_not_at_base', 'all_done', 'all_at_base'}. 'gap' is None
+    unless every task was done and reached BASE (when ``simple`` is known).
     """
     robots = list(robots)
+    simple = None if simple is None else set(int(t) for t in simple)
     done, by_robot = {}, {}
     for s in sorted(statuses, key=lambda s: s['t']):
         if s['status'] != COMPLETED:
@@ -60,11 +84,18 @@ def completions(statuses, base_in, robots, not_before=None):
         task, who = int(s['task']), s['owner'] or s['sender']
         done.setdefault(task, (s['t'], who))
         by_robot.setdefault(task, set()).add(who)
-    at_base, base_robots = {}, {}
+    at_base, base_robots, after = {}, {}, []
     for s in sorted(base_in, key=lambda s: s['t']):
         if s['status'] != COMPLETED or s['owner'] not in robots:
             continue
         task = int(s['task'])
+        if simple is not None and task not in simple:
+            continue
+        if until is not None and s['t'] > until + 1e-9:
+            if s['owner'] not in base_robots.get(task, ()) and \
+                    (task, s['owner']) not in {(a['task'], a['robot']) for a in after}:
+                after.append({'task': task, 'robot': s['owner'], 't': s['t']})
+            continue
         at_base.setdefault(task, (s['t'], s['owner']))
         base_robots.setdefault(task, set()).add(s['owner'])
     tasks = []
@@ -95,16 +126,186 @@ def completions(statuses, base_in, robots, not_before=None):
     delays = [t['delay'] for t in tasks
               if t['delay'] is not None and not t['done_bound'] and not t['base_bound']]
     last_done, last_base = last(done), last(at_base)
-    return {
+    known = {'simple_tasks': None, 'unfinished': None, 'never_done': None, 'done_not_at_base': None,
+             'all_done': None, 'all_at_base': None}
+    finished = last_done and last_base
+    if simple is not None:
+        known = {'simple_tasks': len(simple),
+                 'unfinished': sorted(simple - set(at_base)),
+                 'never_done': sorted(simple - set(done)),
+                 'done_not_at_base': sorted((simple & set(done)) - set(at_base)),
+                 'all_done': simple <= set(done), 'all_at_base': simple <= set(at_base)}
+        finished = finished and known['all_done'] and known['all_at_base']
+    return dict(known, **{
         'tasks': tasks, 'tasks_completed': len(done), 'tasks_at_base': len(at_base),
         'last_done': last_done, 'last_at_base': last_base,
-        'gap': last_base['t'] - last_done['t'] if last_done and last_base else None,
+        'gap': last_base['t'] - last_done['t'] if finished else None,
+        'after_verdict': after,
         'delay_mean': sum(delays) / len(delays) if delays else None,
         'delay_max': max(delays) if delays else None,
         'per_robot': per_robot,
         'completions_sum': sum(p['completed'] for p in per_robot.values()),
         'duplicated_tasks': duplicated,
-    }
+    })
+
+
+def simple_tasks(tree):
+    """Ids of the simple tasks (no children) of a /<base>/mission_tree dict, or None."""
+    try:
+        return sorted(int(t['id']) for t in tree['tasks'] if not t.get('children'))
+    except (TypeError, KeyError, ValueError):
+        return None
+
+
+_PER_ROBOT = re.compile(r'^Completed per robot: (.*)$')
+_UNFINISHED = re.compile(r'^Unfinished tasks: (.*)$')
+_PROGRESS = re.compile(r'^Mission (.*): (\d+)/(\d+) simple tasks completed')
+_LOST = re.compile(r'^Lost work: (\S+) completed (.*) but BASE never heard')
+
+
+def monitor_counts(log_lines, until=None):
+    """What the monitor logged in its summary at or before ``until`` (its verdict time; None =
+    the whole log): {'completed_per_robot': {robot: n} or None, 'unfinished': [task] or None,
+    'done', 'total', 'mission' (None when it logged no summary), 'lost_work' {robot: [task]},
+    'summary_time'}. The last summary before the verdict counts (it logs one with the verdict)."""
+    out = {'completed_per_robot': None, 'unfinished': None, 'done': None, 'total': None,
+           'mission': None, 'lost_work': {}, 'summary_time': None}
+    for t, text in sorted(log_lines, key=lambda x: x[0]):
+        if until is not None and t > until + 1e-9:
+            break
+        m = _PROGRESS.match(text)
+        if m:   # a summary starts: forget an earlier one
+            out.update(mission=m.group(1), done=int(m.group(2)), total=int(m.group(3)),
+                       completed_per_robot={}, unfinished=None, lost_work={}, summary_time=t)
+            continue
+        m = _PER_ROBOT.match(text)
+        if m:
+            out['completed_per_robot'] = {r: int(n) for r, n in
+                                          (p.rsplit(' ', 1) for p in m.group(1).split(', ') if p)}
+            continue
+        m = _UNFINISHED.match(text)
+        if m:
+            out['unfinished'] = [] if m.group(1).strip() == 'none' else \
+                [int(x) for x in m.group(1).split(',') if x.strip()]
+            continue
+        m = _LOST.match(text)
+        if m:
+            out['lost_work'][m.group(1)] = [int(x) for x in m.group(2).split(',') if x.strip()]
+    return out
+
+
+def monitor_disagreements(co, mon):
+    """Where ``completions`` (until the verdict) and the monitor's logged summary differ:
+    ['<what>: report X, monitor Y']; [] when they agree or the monitor logged no summary."""
+    if mon.get('done') is None:
+        return []
+    out = []
+    if co['tasks_at_base'] != mon['done']:
+        out.append('tasks reached BASE: report %d, monitor %d' % (co['tasks_at_base'], mon['done']))
+    if co.get('simple_tasks') is not None and co['simple_tasks'] != mon['total']:
+        out.append('simple tasks: report %d, monitor %d' % (co['simple_tasks'], mon['total']))
+    logged = mon.get('completed_per_robot') or {}
+    for r in sort_agents(set(logged) | set(co['per_robot'])):
+        ours = co['per_robot'].get(r, {}).get('at_base', 0)
+        if ours != logged.get(r, 0):
+            out.append('%s reached BASE: report %d, monitor %d' % (r, ours, logged.get(r, 0)))
+    if mon.get('unfinished') is not None and co.get('unfinished') is not None \
+            and sorted(mon['unfinished']) != co['unfinished']:
+        out.append('unfinished tasks: report %s, monitor %s' % (co['unfinished'], sorted(mon['unfinished'])))
+    return out
+
+
+# ---------------------------------------------------------------------------- recorder
+
+def recorder_missing(links, topic_counts):
+    """Deliveries the channel counted but the bag does not hold, per message type.
+
+    ``links``: the last LinkStats per (src, dst, topic); ``topic_counts``: {topic: messages in
+    the bag}. Per (receiver, topic) the channel's delivered messages are compared with the bag's
+    /<receiver>/in/<topic>; a topic the bag has no message of at all is not compared (not
+    recorded, e.g. a filtered recording). Messages delivered after the last /channel/stats are in
+    the bag but not in the counts, so the shortfall is a lower bound. Returns {type: {'delivered',
+    'recorded', 'missing'}} over the compared topics."""
+    delivered = {}
+    for ln in links:
+        key = '/%s/in/%s' % (ln['dst'], str(ln['topic']).strip('/').split('/')[-1])
+        delivered[key] = delivered.get(key, 0) + int(ln['delivered_msgs'])
+    out = {}
+    for topic, n in sorted(delivered.items()):
+        if topic not in topic_counts:
+            continue
+        row = out.setdefault(message_type_name(topic), {'delivered': 0, 'recorded': 0, 'missing': 0})
+        rec = int(topic_counts[topic])
+        row['delivered'] += n
+        row['recorded'] += rec
+        row['missing'] += max(0, n - rec)
+    return out
+
+
+# ---------------------------------------------------------------------------- PageRank floor
+
+FLOOR_TOLERANCE = 0.01   # relative: an own PageRank within 1 % of (1-d)/N is at the floor
+
+
+def floor_share(series, floor, tolerance=FLOOR_TOLERANCE):
+    """Share of time [0, 1] a step series [(t, v)] spends at or below ``floor`` x (1 +
+    tolerance), from its first to its last sample; None with fewer than two samples or no
+    floor. Returns (share, since): since = the time from which it stays at the floor to the end
+    (None if its last sample is above)."""
+    pts = sorted(series, key=lambda p: p[0])
+    if floor is None or len(pts) < 2 or pts[-1][0] <= pts[0][0]:
+        return None, None
+    limit = floor * (1.0 + tolerance)
+    at = sum(b[0] - a[0] for a, b in zip(pts, pts[1:]) if a[1] <= limit)
+    since = None
+    for t, v in reversed(pts):
+        if v > limit:
+            break
+        since = t
+    return at / (pts[-1][0] - pts[0][0]), since
+
+
+# ---------------------------------------------------------------------------- many agents
+
+def quantile(sorted_values, q):
+    """Linear-interpolation quantile (numpy's default) of a sorted non-empty list."""
+    pos = q * (len(sorted_values) - 1)
+    lo = int(math.floor(pos))
+    hi = min(lo + 1, len(sorted_values) - 1)
+    return sorted_values[lo] + (sorted_values[hi] - sorted_values[lo]) * (pos - lo)
+
+
+def agent_quantiles(series, quantiles=(0.1, 0.5, 0.9), extremes=3):
+    """{label: [(t, v)]} -> ({q: [(t, v)]}, [the ``extremes`` labels farthest from the median]).
+
+    At every sample time of any series, each series' latest value at or before it; quantiles
+    over the series that have one (rule in the module docstring). Extremes: largest mean
+    |value - median| over the times the series has a value, ties by label order."""
+    tracks = {k: sorted(v, key=lambda p: p[0]) for k, v in series.items() if v}
+    times = sorted({p[0] for v in tracks.values() for p in v})
+    idx = {k: 0 for k in tracks}
+    out = {q: [] for q in quantiles}
+    dist = {k: [] for k in tracks}
+    for t in times:
+        now = {}
+        for k, pts in tracks.items():
+            i = idx[k]
+            while i + 1 < len(pts) and pts[i + 1][0] <= t + 1e-12:
+                i += 1
+            idx[k] = i
+            if pts[i][0] <= t + 1e-12:
+                now[k] = pts[i][1]
+        vals = sorted(now.values())
+        if not vals:
+            continue
+        for q in quantiles:
+            out[q].append((t, quantile(vals, q)))
+        med = quantile(vals, 0.5)
+        for k, v in now.items():
+            dist[k].append(abs(v - med))
+    score = {k: sum(d) / len(d) for k, d in dist.items() if d}
+    order = sorted(score, key=lambda k: (-score[k], sort_agents(score).index(k)))
+    return out, order[:extremes]
 
 
 def verdict_mission_time(text):
@@ -115,7 +316,7 @@ def verdict_mission_time(text):
 
 # ---------------------------------------------------------------------------- drops by cause
 
-# Causes only some runs have (faults, issue 12; rejected frames, issue 14): a key of the result
+# Causes only some runs have (faults; frames rejected by the wire format): a key of the result
 # only when something was dropped for them.
 OPTIONAL_CAUSES = ('dropped_fault', 'dropped_bad_tag', 'dropped_unknown_sender', 'dropped_replay',
                    'dropped_sender_mismatch', 'dropped_undecodable')
@@ -225,7 +426,7 @@ def base_nearest(robot_odom, base_track, dt=1.0, base='BASE'):
     return nearest_neighbour(tracks, dt)[base]
 
 
-# ---------------------------------------------------------------------------- faults (issue 12)
+# ---------------------------------------------------------------------------- faults
 
 def fault_spans(events):
     """/scenario/faults events -> [{'index', 'kind', 'subject', 'start', 'end'}] in file order;
@@ -239,3 +440,74 @@ def fault_spans(events):
         else:
             span['end'] = e['t']
     return [spans[i] for i in sorted(spans)]
+
+
+# ---------------------------------------------------------------------------- health
+
+SATURATED = 0.5      # share of the trust tables dropped at full queues that makes a channel saturated
+FLOOR_WARNING = 0.5  # share of the agents' time at the PageRank floor that gets a warning
+
+
+def health(verdict, links, causes_total, pagerank, floor, completions_, monitor, missing):
+    """The report's health line as data (rules in the module docstring and analysis/README.md).
+
+    ``verdict``: metrics.verdict; ``links``: last LinkStats per (src, dst, topic);
+    ``causes_total``: drop_causes()['total']; ``pagerank``: {agent: [(t, own PageRank)]};
+    ``floor``: (1-d)/N; ``completions_``: completions(); ``monitor``: monitor_counts();
+    ``missing``: recorder_missing(). Returns {'verified', 'offered', 'dropped', 'dropped_share',
+    'dropped_share_by_cause', 'trust_offered', 'trust_dropped', 'trust_dropped_queue',
+    'saturated', 'pagerank_floor', 'pagerank_floor_share' (mean over agents),
+    'pagerank_floor_share_by_agent', 'pagerank_floor_agents_at_end' (agents at the floor from some
+    time to the end), 'pagerank_floor_since' (from when all of those are), 'recorder_missing', 'recorder_missing_total',
+    'monitor_disagreements', 'warnings' [text]}."""
+    offered = sum(int(ln['offered_msgs']) for ln in links)
+    dropped = sum(int(ln['dropped_msgs']) for ln in links)
+    trust = [ln for ln in links if message_type_name(ln['topic']) == 'Trust']
+    t_off = sum(int(ln['offered_msgs']) for ln in trust)
+    t_drop = sum(int(ln['dropped_msgs']) for ln in trust)
+    t_causes = _causes(trust) if trust else None
+    t_queue = t_causes['dropped_queue'] if t_causes else None
+    by_cause = ({c: n / offered for c, n in causes_total.items()} if causes_total and offered else None)
+    # Full queues are what saturation means; a bag without causes can only say "dropped".
+    congested = t_queue if t_queue is not None else t_drop
+    saturated = bool(t_off) and congested > SATURATED * t_off
+    shares, since = {}, {}
+    for a, s in pagerank.items():
+        share, t = floor_share(s, floor)
+        if share is not None:
+            shares[a], since[a] = share, t
+    floor_mean = sum(shares.values()) / len(shares) if shares else None
+    stuck = [t for t in since.values() if t is not None]   # agents at the floor to the end
+    floor_since = max(stuck) if stuck else None
+    disagree = monitor_disagreements(completions_, monitor)
+    lost_total = sum(r['missing'] for r in missing.values())
+    warnings = []
+    if verdict.get('verified') is False:
+        n_done, n = completions_['tasks_at_base'], completions_.get('simple_tasks')
+        warnings.append('mission not verified: %d%s tasks reached BASE before the verdict'
+                        % (n_done, ' of %d' % n if n is not None else ''))
+    elif verdict.get('verified') is None:
+        warnings.append('no verdict in the bag (run cut off?)')
+    if saturated:
+        warnings.append('channel saturated: %d of %d trust tables (%.0f %%) dropped%s'
+                        % (congested, t_off, 100.0 * congested / t_off,
+                           ' at full queues' if t_queue is not None else ''))
+    if floor_mean is not None and floor_mean > FLOOR_WARNING:
+        warnings.append('PageRank at the floor (1-d)/N %.0f %% of the agents\' time%s: it ranks nobody'
+                        % (100.0 * floor_mean, ' (%d of %d agents from %.0f s to the end)'
+                           % (len(stuck), len(shares), floor_since) if stuck else ''))
+    if lost_total:
+        warnings.append('the bag lacks %d messages the channel delivered (%s): the recorder lost them'
+                        % (lost_total, ', '.join('%s %d' % (k, r['missing'])
+                                                 for k, r in missing.items() if r['missing'])))
+    if disagree:
+        warnings.append('report and monitor disagree: ' + '; '.join(disagree))
+    return {'verified': verdict.get('verified'), 'offered': offered, 'dropped': dropped,
+            'dropped_share': dropped / offered if offered else None,
+            'dropped_share_by_cause': by_cause,
+            'trust_offered': t_off, 'trust_dropped': t_drop, 'trust_dropped_queue': t_queue,
+            'saturated': saturated, 'pagerank_floor': floor, 'pagerank_floor_share': floor_mean,
+            'pagerank_floor_share_by_agent': shares, 'pagerank_floor_agents_at_end': len(stuck),
+            'pagerank_floor_since': floor_since,
+            'recorder_missing': missing, 'recorder_missing_total': lost_total,
+            'monitor_disagreements': disagree, 'warnings': warnings}

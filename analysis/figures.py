@@ -7,6 +7,11 @@ Every function draws one line per agent, writes the PNG and returns what it plot
 Each agent keeps its colour in every figure (BASE black, robotN the Nth colour of the cycle), and
 its own line style and marker (by its number), so lines that lie on top of each other (two robots
 are each other's nearest neighbour) stay visible. Legends sit outside the axes.
+
+Above ``MAX_LINES`` agents a per-agent figure shows, instead of one line each, the median over
+the agents, their 10-90 % band and the ``EXTREMES`` agents farthest from the median
+(``derived.agent_quantiles``); what it plotted is then keyed 'median', 'p10', 'p90' and the
+extreme agents' names. BASE's line in the nearest-neighbour figure is always drawn.
 """
 import math
 import re
@@ -14,11 +19,15 @@ import re
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from analysis.derived import agent_quantiles
+from analysis.metrics import MAX_LINES
+
 TIME_LABEL = 'sim time [s] (since the clock started)'
 BAG_TIME_LABEL = 'time since the bag start [s] (bag not on sim time)'
 _STYLES = ('-', '--', '-.', ':')
 _MARKERS = ('o', 's', '^', 'v', 'D', 'P', 'X', '*')
 _MARKS_PER_LINE = 12
+EXTREMES = 3
 
 
 def colour(name):
@@ -98,15 +107,41 @@ def _hlines(ax, hlines):
             ax.axhline(y, linestyle=('--', '-.', ':')[i % 3], linewidth=0.9, color='grey', label=label)
 
 
+def _quantile_lines(ax, series, step=False, what='agents'):
+    """The median, the 10-90 % band and the EXTREMES agents farthest from the median of
+    ``series`` {label: [(t, v)]}; returns {'median', 'p10', 'p90', extreme label: Line2D}."""
+    qs, extremes = agent_quantiles(series, (0.1, 0.5, 0.9), EXTREMES)
+    xs = [p[0] for p in qs[0.5]]
+    draw = 'steps-post' if step else 'default'
+    lo, hi = [p[1] for p in qs[0.1]], [p[1] for p in qs[0.9]]
+    ax.fill_between(xs, lo, hi, step='post' if step else None, color='lightsteelblue', alpha=0.6, linewidth=0,
+                    label='10-90 %% of the %d %s' % (len(series), what))
+    drawn = {}
+    for key, ys in (('p10', lo), ('p90', hi)):
+        drawn[key], = ax.plot(xs, ys, color='steelblue', linewidth=0.5, drawstyle=draw, label='_' + key)
+    drawn['median'], = ax.plot(xs, [p[1] for p in qs[0.5]], color='midnightblue', linewidth=2.2, drawstyle=draw,
+                               label='median of the %d %s' % (len(series), what))
+    for label in extremes:
+        pts = series[label]
+        drawn[label], = ax.plot([p[0] for p in pts], [p[1] for p in pts], color=colour(label), linewidth=0.9,
+                                drawstyle=draw, label='%s (far from the median)' % label)
+    return drawn
+
+
 def plot_lines(series, path, title, ylabel, step=False, hlines=(), xlabel=TIME_LABEL,
-               legend_title=None, note=None):
-    """Draw ``series`` {label: [(t, v), ...]} as one line each; save to ``path``.
+               legend_title=None, note=None, keep=()):
+    """Draw ``series`` {label: [(t, v), ...]} as one line each (above MAX_LINES series, other than
+    those in ``keep``: their quantiles, module docstring); save to ``path``.
 
     ``step`` draws a value as held until the next sample (for piecewise-constant signals).
     ``hlines`` is a list of (y, label) reference lines, drawn dashed and not returned.
     """
     fig, ax = _new_axes()
     drawn = {}
+    many = {k: v for k, v in series.items() if k not in keep and v}
+    if len(many) > MAX_LINES:
+        drawn.update(_quantile_lines(ax, many, step))
+        series = {k: v for k, v in series.items() if k in keep}
     for i, (label, pts) in enumerate(series.items()):
         xs = [p[0] for p in pts]
         ys = [p[1] for p in pts]
@@ -121,9 +156,20 @@ def plot_lines(series, path, title, ylabel, step=False, hlines=(), xlabel=TIME_L
 def pagerank_figure(pagerank, path, centralised=None, floor=None, xlabel=TIME_LABEL):
     """Each agent's own PageRank (thesis figures 7, 9-11), solid, and the centralised PageRank of
     the same trust tables (``derived.centralised_pagerank``), dotted steps in the same colour and
-    labelled '<agent> centralised'; ``floor`` = (1 - d)/N as a reference line."""
+    labelled '<agent> centralised'; ``floor`` = (1 - d)/N as a reference line. Above MAX_LINES
+    agents: the quantiles of the own PageRanks, the extreme agents, and the median of the
+    centralised PageRank (dotted, 'centralised median')."""
     fig, ax = _new_axes()
     drawn = {}
+    if len([a for a, pts in pagerank.items() if pts]) > MAX_LINES:
+        drawn.update(_quantile_lines(ax, {a: p for a, p in pagerank.items() if p}))
+        central = {a: p for a, p in (centralised or {}).items() if p}
+        if central:
+            qs, _ = agent_quantiles(central, (0.5,), 0)
+            drawn['centralised median'], = ax.plot(
+                [p[0] for p in qs[0.5]], [p[1] for p in qs[0.5]], color='midnightblue', linestyle=':',
+                linewidth=1.4, drawstyle='steps-post', label='centralised PageRank, median')
+        pagerank, centralised = {}, {}
     for i, (agent, pts) in enumerate(pagerank.items()):
         style = _style(style_index(agent, i), len(pts))
         style['linestyle'] = '-'    # solid: dotted is the centralised reference
@@ -149,6 +195,10 @@ def task_utility_figure(task_utility, path, cap=None, above=None, xlabel=TIME_LA
     the cap. ``above``: {robot: [(t, raw value)]} of those samples (not returned as lines)."""
     fig, ax = _new_axes()
     drawn = {}
+    if len([r for r, pts in task_utility.items() if pts]) > MAX_LINES:
+        drawn.update(_quantile_lines(ax, {r: p for r, p in task_utility.items() if p}, step=True,
+                                     what='robots'))
+        task_utility = {}
     for i, (robot, pts) in enumerate(task_utility.items()):
         style = _style(style_index(robot, i), len(pts))
         if len(pts) > 2:   # markers would crowd a step line; a lone sample needs one to show
@@ -180,7 +230,7 @@ def nearest_neighbour_figure(nearest, path, min_dist=None, max_dist=None, xlabel
     labelled = {('BASE (to nearest robot)' if k == 'BASE' else k): v for k, v in nearest.items()}
     plotted = plot_lines(labelled, path, 'Distance to nearest neighbour over time',
                          'distance to nearest robot [m]', hlines=hlines, legend_title='agent',
-                         xlabel=xlabel)
+                         xlabel=xlabel, keep=('BASE (to nearest robot)',))
     return {('BASE' if k == 'BASE (to nearest robot)' else k): v for k, v in plotted.items()}
 
 

@@ -1,4 +1,4 @@
-"""The table of issue 13: each option and the `mode:=improved` preset against the faithful mode.
+"""The improved-mode table: each option and the `mode:=improved` preset against the faithful mode.
 
     python3 -m analysis.improved_table results/improved      # -> markdown on stdout
 
@@ -18,7 +18,7 @@ import sys
 
 from analysis import stats
 
-REFERENCE = 133.4   # s: centralised min-makespan plan of the default mission (issue 13, CP-SAT)
+REFERENCE = 133.4   # s: centralised min-makespan plan of the default mission (CP-SAT)
 CONFIGS = ('faithful', 'arbitration', 'trust', 'battery', 'release', 'seed', 'autonomy', 'reauction', 'improved', 'improved_autonomy',
            'faithful_recovery', 'improved_recovery', 'lowbatt_faithful', 'lowbatt_battery')
 

@@ -51,6 +51,10 @@ _NAMES_LOWER = {k.lower(): v for k, v in THESIS_MESSAGE_NAMES.items()}
 _NAMES_LOWER.update({'bidd': 'Bidd', 'trusttables': 'Trust'})
 MESSAGE_ORDER = ['State', 'Statestamp', 'Trust', 'Bidd', 'Taskstatus', 'Task']
 
+# Above this many agents a per-agent figure shows quantiles over the agents, not a line each
+# (analysis.figures); the report says so.
+MAX_LINES = 6
+
 COUNTER_FIELDS = ('offered_msgs', 'offered_bytes', 'delivered_msgs', 'delivered_bytes',
                   'dropped_msgs', 'dropped_bytes')
 

@@ -324,7 +324,7 @@ def _packet_table(desc, tests):
     return md_table(['message (median over seeds)'] + [t.replace('test', 'Test ') for t in tests] + ['thesis'], rows)
 
 
-# Issue 14: the packet sizes of both codecs, with and without authentication, as `make wire`
+# Wire format: the packet sizes of both codecs, with and without authentication, as `make wire`
 # (bench/bench_wire.py --out results/wire) measured them on Test 2.
 WIRE_PACKETS = os.path.join('wire', 'packets.json')
 _WIRE_TOPICS = (('state', 'State'), ('statestamp', 'Statestamp'), ('TrustTable', 'Trust'), ('bid', 'Bidd'),
@@ -333,10 +333,10 @@ _WIRE_COLUMNS = ('ros', 'ros+auth', 'compact', 'compact+auth')
 
 
 def wire_packet_table(results):
-    """summary.md's packet table for both codecs (issue 14) from RESULTS/wire/packets.json, or a
+    """summary.md's packet table for both codecs from RESULTS/wire/packets.json, or a
     line saying how to make it."""
     path = os.path.join(results, WIRE_PACKETS)
-    head = '## Packet size by wire format (issue 14)\n\n'
+    head = '## Packet size by wire format\n\n'
     try:
         with open(path) as f:
             doc = json.load(f)
@@ -351,15 +351,15 @@ def wire_packet_table(results):
                     + ['<= %d' % goal if goal else fmt(None)])
     return (head + 'Mean bytes per frame as delivered (/channel/stats), Test 2 seed %s, default mission, batch. '
             'ros = the ROS serialisation (the faithful default, the table above); compact = '
-            'swarm_main.codec; +auth = 2-byte sequence number and 4-byte HMAC tag (swarm_main.auth). '
+            'swarm_main.channel.codec; +auth = 2-byte sequence number and 4-byte HMAC tag (swarm_main.channel.auth). '
             'Goal: the issue\'s budget with tag and sequence number.\n\n' % doc.get('seed')
             + md_table(['message', 'thesis'] + list(_WIRE_COLUMNS) + ['goal'], rows) + '\n')
 
 
 def improved_mode_table(results):
-    """summary.md's table of issue 13 (analysis.improved_table) from RESULTS/improved, as
+    """summary.md's improved-mode table (analysis.improved_table) from RESULTS/improved, as
     `make improved` writes it, or a line saying how to make it."""
-    head = '## Improved mode against the faithful mode (issue 13)\n\n'
+    head = '## Improved mode against the faithful mode\n\n'
     folder = os.path.join(results, 'improved')
     data = improved_table.table(folder) if os.path.isdir(folder) else {}
     if not data:

@@ -10,7 +10,19 @@ a bag not on sim time (``time_origin`` = the bag start).
 * ``bag``, ``source``, ``reindexed``, ``start_time`` (absolute sim s), ``duration`` (s), ``messages``,
   ``time_origin`` (s subtracted from every stamp)
 * ``config``: ``present`` (bool) and channel, agents, seed, speed, mission, min_dist, max_dist,
-  max_bps from /scenario (null when absent; infinite values as the string "inf")
+  max_bps, runtime, and what ran: mode, options (the improved mode's overlay), recovery, faults
+  (file), codec, auth, layout, time_limit, overrides (the batch runner's set:=) from /scenario
+  (null when absent; infinite values as the string "inf"); ``not_recorded``: the keys of those
+  the bag's /scenario lacks (null there means "not recorded", not "off"); ``robots`` (names),
+  ``mission_name``, ``simple_tasks`` (from the bag's mission tree, null without it)
+* ``thesis``: ``test`` (the thesis test of the channel, or null), ``thesis_test`` (true only
+  for the thesis's set-up: report.thesis_check), ``why_not`` [reasons], ``assumed`` [settings
+  not recorded and taken as the thesis's]
+* ``health``: derived.health: ``verified``, ``dropped_share`` and ``dropped_share_by_cause``
+  (of the messages offered), ``saturated``, trust tables offered/dropped, PageRank floor share
+  and since when, ``recorder_missing`` {type: delivered, recorded, missing},
+  ``monitor_disagreements``, ``warnings`` [text]
+* ``monitor``: derived.monitor_counts: what the monitor logged in its summary with its verdict
 * ``verdict``: ``text``, ``verified`` (true/false/null), ``time`` (s)
 * ``agents``, ``robots``; ``pagerank_final`` {agent: last PageRank}
 * ``conflicts``: ``count``, ``wrong_winners``, ``records``, ``same_owner_records``, ``rows`` [task,
@@ -24,11 +36,15 @@ a bag not on sim time (``time_origin`` = the bag start).
   ``task_ids_per_robot``, ``distance_travelled`` {robot: m}
 * ``completions`` (derived.completions): ``tasks`` [task, done_t, done_by, base_t, base_by,
   delay, done_bound, base_bound], ``tasks_completed``, ``tasks_at_base``, ``last_done`` and ``last_at_base`` {task, robot,
-  t}, ``gap``, ``delay_mean``, ``delay_max``, ``per_robot`` {robot: completed, duplicates,
-  at_base, task_ids, duplicate_ids}, ``completions_sum``, ``duplicated_tasks``;
+  t}, ``gap`` (null unless verified with every task done), ``delay_mean``, ``delay_max``,
+  ``per_robot`` {robot: completed, duplicates, at_base (before the verdict), task_ids,
+  duplicate_ids}, ``completions_sum``, ``duplicated_tasks``, ``after_verdict``,
+  ``simple_tasks``, ``unfinished``, ``never_done``, ``done_not_at_base``, ``all_done``,
+  ``all_at_base``;
   ``verdict_mission_time``: the mission time written in the verdict (s, or null)
 * ``drop_causes``: ``links`` [[src, dst, causes or null]], ``types`` {type: causes or null},
-  ``total``; causes = {dropped_loss, dropped_range, dropped_queue} (null: not in the bag)
+  ``total``; causes = {dropped_loss, dropped_range, dropped_queue} and each optional cause
+  (dropped_fault, the wire format's) that dropped something (null: not in the bag)
 * ``pagerank_reference``: ``damping``, ``floor`` ((1-d)/N), ``agents`` (N), ``centralised_final``
   {agent: last centralised PageRank}, ``sum_final`` (sum of the agents' last own PageRanks)
 * ``task_utility_cap``: ``cap`` (1/m), ``above`` (samples clipped), ``max`` (largest raw value),
@@ -48,7 +64,7 @@ import math
 import os
 
 from analysis import derived, figures, metrics, seedmetrics
-from analysis.report import CONFIG_KEYS, LATE_START, render_report
+from analysis.report import CONFIG_KEYS, LATE_START, render_report, thesis_check
 
 log = logging.getLogger('rosout')
 SCHEMA = 2
@@ -112,31 +128,41 @@ def compute(run, dt=1.0):
     n_agents = len(set(run.agents) | set(run.pagerank) | set(run.trust))
     config = {'present': run.scenario is not None}
     config.update({k: scenario.get(k) for k in CONFIG_KEYS})
+    config['not_recorded'] = [k for k in CONFIG_KEYS if k not in scenario]
+    config['robots'] = scenario.get('robots')
+    simple = derived.simple_tasks(run.mission_tree)
+    config['mission_name'] = (run.mission_tree or {}).get('name')
+    config['simple_tasks'] = len(simple) if simple is not None else None
     duration = run.channel_last_time if run.channel_last_time else run.duration
     packets = metrics.packet_table(run.channel_links, duration)
+    verdict = metrics.verdict(run.mission_status)
+    completions = derived.completions(run.taskstatus, run.base_in_taskstatus, run.robots,
+                                      not_before=_not_before(run), until=verdict['time'], simple=simple)
+    monitor = derived.monitor_counts(run.monitor_log, until=verdict['time'])
+    causes = derived.drop_causes(run.channel_links)
+    floor = derived.pagerank_floor(n_agents, damping)
     m = {
         'schema': SCHEMA,
         'bag': run.name, 'source': run.source, 'reindexed': run.reindexed,
         'start_time': run.start_time, 'duration': run.duration, 'messages': run.message_count,
         'config': config,
-        'verdict': metrics.verdict(run.mission_status),
+        'verdict': verdict,
         'agents': run.agents, 'robots': run.robots,
         'pagerank_final': {a: s[-1][1] for a, s in series['pagerank'].items() if s},
         'conflicts': metrics.conflict_table(run.conflicts, run.taskstatus),
         'packets': {'duration': duration, 'stats_messages': run.channel_messages, 'types': packets},
         'trust_bps_per_agent': packets.get('Trust', {}).get('bps_per_link'),
         'mission': metrics.mission_table(run.taskstatus, run.robots, robot_odom),
-        'completions': derived.completions(run.taskstatus, run.base_in_taskstatus, run.robots,
-                                           not_before=_not_before(run)),
-        'verdict_mission_time': derived.verdict_mission_time(
-            metrics.verdict(run.mission_status)['text']),
+        'completions': completions,
+        'monitor': monitor,
+        'verdict_mission_time': derived.verdict_mission_time(verdict['text']),
         'links': metrics.link_table(run.channel_links),
         'state_delivery': _state_delivery(run, scenario),
-        'drop_causes': _causes_json(derived.drop_causes(run.channel_links)),
+        'drop_causes': _causes_json(causes),
         'faults': derived.fault_spans(run.faults),
         'time_origin': run.time_origin,
         'pagerank_reference': {
-            'damping': damping, 'floor': derived.pagerank_floor(n_agents, damping), 'agents': n_agents,
+            'damping': damping, 'floor': floor, 'agents': n_agents,
             'centralised_final': {a: s[-1][1] for a, s in series['pagerank_centralised'].items() if s},
             'sum_final': sum(s[-1][1] for s in series['pagerank'].values() if s) if series['pagerank'] else None},
         'task_utility_cap': utility_cap,
@@ -144,7 +170,11 @@ def compute(run, dt=1.0):
         'nearest_neighbour_dt': dt,
         # what the many-seed summary needs beyond the tables (analysis/seedmetrics.py)
         'seed_metrics': seedmetrics.compute(run, dt=dt, centralised=series['pagerank_centralised']),
+        'health': derived.health(verdict, run.channel_links, causes['total'], series['pagerank'], floor,
+                                 completions, monitor,
+                                 derived.recorder_missing(run.channel_links, run.topic_counts)),
     }
+    m['thesis'] = thesis_check(m)
     return m, series
 
 

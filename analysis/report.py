@@ -7,6 +7,8 @@ import json
 import math
 import os
 
+from analysis.metrics import MAX_LINES
+
 # The thesis's results (8.4, 8.5) and channel set-up (8, table of tests).
 THESIS_CONFLICTS = {'test1': 3, 'test2': 9, 'test3': 1, 'test4': 6}
 THESIS_WRONG_WINNERS = {'test1': 0, 'test2': 4, 'test3': 1, 'test4': 3}
@@ -25,7 +27,9 @@ PACKET_FORMAT_NOTE = (
     '(authority, bid: the decider\'s PageRank and the winning bid, so a relayed decision can be '
     'arbitrated and a conflict logged with both bids); State adds the task being worked on.')
 CONFIG_KEYS = ('runtime', 'channel', 'agents', 'seed', 'speed', 'step', 'channel_tick', 'mission', 'min_dist',
-               'max_dist', 'max_bps', 'max_loss', 'max_queue')
+               'max_dist', 'max_bps', 'max_loss', 'max_queue',
+               # what ran beyond the channel (in /scenario since the clock records them)
+               'mode', 'options', 'recovery', 'faults', 'codec', 'auth', 'layout', 'time_limit', 'overrides')
 _CONFIG_LABELS = {'agents': 'robots (BASE comes on top)', 'speed': 'speed factor', 'step': 'clock step [s sim]', 'channel_tick': 'channel tick [s sim]',
                   'min_dist': 'min dist [m]', 'max_dist': 'max dist [m]', 'max_bps': 'max bps [bit/s]',
                   'max_loss': 'loss at max dist', 'max_queue': 'queue per link [messages, 0 = unbounded]'}
@@ -71,7 +75,14 @@ def _figure(md, title, fname, missing):
 
 # Display names of the message types; metrics.json keeps the thesis's keys ('Bidd').
 MESSAGE_LABELS = {'Bidd': 'Bid (thesis: Bidd)'}
-DROP_CAUSE_HEADERS = ['lost (random)', 'out of range', 'queue full']
+CAUSE_LABELS = {'dropped_loss': 'lost (random)', 'dropped_range': 'out of range', 'dropped_queue': 'queue full',
+                'dropped_fault': 'fault', 'dropped_bad_tag': 'bad tag', 'dropped_unknown_sender': 'unknown sender',
+                'dropped_replay': 'replay', 'dropped_sender_mismatch': 'sender mismatch',
+                'dropped_undecodable': 'undecodable'}
+BASE_CAUSES = ('dropped_loss', 'dropped_range', 'dropped_queue')
+DROP_CAUSE_HEADERS = [CAUSE_LABELS[c] for c in BASE_CAUSES]
+THESIS_MISSION = 'config/missions/default.yaml'
+THESIS_ROBOTS = 3
 BPS_ALL_LINKS_NOTE = (
     '"bps offered (all links)" is 8 x the bytes of that type offered to the channel, summed over '
     'every directed link, per second of the run: the load the type puts on the whole channel, '
@@ -97,15 +108,186 @@ def robot_count(m):
     return len(m.get('robots') or [])
 
 
+def _on(value):
+    """A recorded switch as bool: True, 'true', 1 -> True (roslaunch and YAML both occur)."""
+    if isinstance(value, str):
+        return value.strip().lower() in ('true', '1', 'yes', 'on')
+    return bool(value)
+
+
+def not_recorded(cfg):
+    """The what-ran keys the run's /scenario lacks (a metrics dict older than ``not_recorded``:
+    the keys it has no value for)."""
+    if 'not_recorded' in cfg:
+        return set(cfg['not_recorded'] or ())
+    return {k for k in CONFIG_KEYS if k not in cfg}
+
+
+def thesis_check(m):
+    """Is the run one of the thesis's tests? {'test', 'thesis_test', 'why_not', 'assumed'}.
+
+    A thesis test: channel test1..test4, 3 AUVs, mission config/missions/default.yaml, mode
+    faithful without options, no faults (neither a fault file nor a fault in the bag), recovery
+    off, no overrides, codec ros, auth off. A setting the bag's /scenario does not record is taken
+    as the thesis's and named in 'assumed' (bags recorded before /scenario carried it); every
+    recorded setting that differs is a reason in 'why_not'."""
+    cfg = m.get('config') or {}
+    test = thesis_test(cfg)
+    if not cfg.get('present'):
+        return {'test': test, 'thesis_test': False, 'assumed': [],
+                'why_not': ['the bag has no /scenario, so what ran is unknown']}
+    why, assumed = [], []
+    if test is None:
+        why.append('channel %s is none of the thesis\'s Tests 1-4' % fmt(cfg.get('channel')))
+    n = robot_count(m)
+    if n != THESIS_ROBOTS:
+        why.append('%d AUVs (the thesis ran %d)' % (n, THESIS_ROBOTS))
+    mission = str(cfg.get('mission') or '').replace('\\', '/')
+    if not mission.endswith(THESIS_MISSION.split('/', 1)[1]):
+        why.append('mission %s (the thesis\'s is %s)' % (os.path.basename(mission) or DASH, THESIS_MISSION))
+    missing = not_recorded(cfg)
+    checks = (('mode', lambda v: str(v) == 'faithful', 'mode %s (the thesis\'s algorithm is mode faithful)'),
+              ('options', lambda v: not v, 'options %s'),
+              ('faults', lambda v: not v, 'fault file %s'),
+              ('recovery', lambda v: not _on(v), 'recovery on'),
+              ('overrides', lambda v: not v, 'overrides %s'),
+              ('codec', lambda v: str(v) == 'ros', 'codec %s (the thesis\'s packets are ROS-serialised: codec ros)'),
+              ('auth', lambda v: not _on(v), 'authenticated frames (auth on)'))
+    for key, ok, text in checks:
+        if key == 'options' and 'mode' not in missing and str(cfg.get('mode')) != 'faithful':
+            continue   # a mode other than faithful is the reason; its options are in the what-ran table
+        if key in missing:
+            if key not in ('options', 'faults'):   # implied by mode / by the fault events below
+                assumed.append(key)
+        elif not ok(cfg.get(key)):
+            why.append(text % _setting_text(key, cfg.get(key)) if '%s' in text else text)
+    spans = m.get('faults') or []
+    if spans and not cfg.get('faults'):
+        why.append('%d fault%s in the bag (/scenario/faults)' % (len(spans), '' if len(spans) == 1 else 's'))
+    return {'test': test, 'thesis_test': not why, 'why_not': why, 'assumed': assumed if not why else []}
+
+
+def _setting_text(key, value):
+    """A what-ran value as text (recorded values only)."""
+    if key == 'options':
+        if not value:
+            return 'none'
+        if isinstance(value, dict):
+            return ', '.join('%s=%s' % (k, fmt(v)) for k, v in sorted(value.items()))
+        return fmt(value)
+    if key in ('recovery', 'auth'):
+        return 'on' if _on(value) else 'off'
+    if key in ('faults', 'overrides'):
+        return fmt(value) if value else 'none'
+    if key == 'mode' and str(value).endswith('.yaml'):
+        return 'options file %s' % value
+    if key == 'time_limit':
+        return 'none' if not value else '%s s sim' % fmt(value)
+    return fmt(value)
+
+
 def title(m):
-    """'Thesis Test 2: 3 AUVs + BASE, channel test2, seed 0' (or the bag name without /scenario)."""
+    """'Thesis Test 2: 3 AUVs + BASE, seed 0' for a thesis test; otherwise 'Run `NAME`: channel
+    test4, 8 AUVs + BASE, mode improved, seed 0 (not a thesis test)'."""
     cfg = m.get('config') or {}
     if not cfg.get('present'):
         return 'Run `%s` (no /scenario in the bag: configuration unknown)' % m['bag']
-    test = thesis_test(cfg)
-    head = ('Thesis Test %s' % test[-1]) if test else 'Run `%s`' % m['bag']
-    return '%s: %d AUVs + BASE, channel %s, seed %s' % (head, robot_count(m), fmt(cfg.get('channel')),
-                                                         fmt(cfg.get('seed')))
+    th = m.get('thesis') or thesis_check(m)
+    if th['thesis_test']:
+        return 'Thesis Test %s: %d AUVs + BASE, seed %s' % (th['test'][-1], robot_count(m), fmt(cfg.get('seed')))
+    parts = ['channel %s' % fmt(cfg.get('channel')), '%d AUVs + BASE' % robot_count(m)]
+    if 'mode' not in not_recorded(cfg):
+        parts.append('mode %s' % _setting_text('mode', cfg.get('mode')))
+    if m.get('faults') or cfg.get('faults'):
+        parts.append('with faults')
+    parts.append('seed %s' % fmt(cfg.get('seed')))
+    return 'Run `%s`: %s (not a thesis test)' % (m['bag'], ', '.join(parts))
+
+
+NOT_RECORDED = '_not recorded_'
+
+
+def what_ran_rows(m):
+    """[[setting, value]] of the what-ran table: everything that decides the run."""
+    cfg = m.get('config') or {}
+    missing = not_recorded(cfg)
+
+    def val(key, text=None):
+        if key in missing:
+            return NOT_RECORDED
+        return text if text is not None else _setting_text(key, cfg.get(key))
+    runtime = cfg.get('runtime')
+    rows = [['runtime', val('runtime', {'batch': 'batch (one process, exact sim time)',
+                                        'live': 'live (ROS master, one process per node or agent)'}
+                                       .get(runtime, fmt(runtime)))]]
+    if runtime == 'batch':
+        rows.append(['layout', 'one process (batch runtime: layout does not apply)'])
+    else:
+        rows.append(['layout', val('layout')])
+    mode = val('mode')
+    if 'mode' not in missing and str(cfg.get('mode')) != 'faithful':
+        mode += '; options: %s' % _setting_text('options', cfg.get('options')) if 'options' not in missing \
+            else '; options: ' + NOT_RECORDED
+    rows.append(['mode', mode])
+    rows.append(['recovery', val('recovery')])
+    spans = m.get('faults') or []
+    faults = val('faults')
+    if spans:
+        faults += '; in the bag: ' + '; '.join(
+            '%s %s from %s s%s' % (f['kind'], f['subject'], fmt(f['start']),
+                                   ' to %s s' % fmt(f['end']) if f['end'] is not None else '')
+            for f in spans)
+    elif 'faults' in missing:
+        faults += ' (none in the bag\'s /scenario/faults)'
+    rows.append(['faults', faults])
+    rows.append(['codec', val('codec')])
+    rows.append(['auth', val('auth')])
+    rows.append(['overrides (set:=)', val('overrides')])
+    mission = val('mission')
+    if cfg.get('mission_name') is not None:
+        mission += ' (mission %s, %s simple tasks)' % (cfg['mission_name'], fmt(cfg.get('simple_tasks')))
+    rows.append(['mission file', mission])
+    robots = cfg.get('robots') or m.get('robots') or []
+    rows.append(['agents', '%d AUVs (%s) + BASE' % (robot_count(m), fmt(robots))])
+    rows.append(['seed', val('seed')])
+    rows.append(['time limit', val('time_limit')])
+    rows.append(['channel', '%s: min dist %s m, max dist %s m, max %s bit/s, loss %s at max dist, queue %s'
+                 % (fmt(cfg.get('channel')), fmt(cfg.get('min_dist')), fmt(cfg.get('max_dist')),
+                    fmt(cfg.get('max_bps')), fmt(cfg.get('max_loss')), fmt(cfg.get('max_queue')))])
+    rows.append(['clock', 'step %s s, channel tick %s s, speed factor %s%s'
+                 % (fmt(cfg.get('step')), fmt(cfg.get('channel_tick')), fmt(cfg.get('speed')),
+                    ' (no effect in batch)' if runtime == 'batch' else '')])
+    return rows
+
+
+def _pct(x):
+    return '%s %%' % fmt(100.0 * x, 1) if x is not None else DASH
+
+
+def health_line(m):
+    """The one paragraph at the top of report.md: verified or not, drops per cause, time at the
+    PageRank floor, and the warnings (derived.health)."""
+    h = m.get('health') or {}
+    v = h.get('verified')
+    parts = ['**verified**' if v else ('**NOT verified**' if v is False else '**no verdict**')]
+    if h.get('offered'):
+        by = h.get('dropped_share_by_cause') or {}
+        causes = ', '.join('%s %s' % (CAUSE_LABELS.get(c, c), _pct(x)) for c, x in by.items() if x)
+        parts.append('%s of %d messages dropped%s' % (_pct(h.get('dropped_share')), h['offered'],
+                                                    ' (%s)' % causes if causes else ''))
+    else:
+        parts.append('no channel statistics')
+    if h.get('pagerank_floor_share') is not None:
+        stuck = h.get('pagerank_floor_agents_at_end')
+        parts.append('PageRank at the floor (1-d)/N %s of the time%s' % (
+            _pct(h['pagerank_floor_share']),
+            ' (%d of %d agents from %s s to the end)' % (stuck, len(h.get('pagerank_floor_share_by_agent') or {}),
+                                                       fmt(h['pagerank_floor_since'], 1))
+            if stuck else ''))
+    text = '**Health:** ' + ' | '.join(parts) + '.'
+    for w in h.get('warnings') or []:
+        text += '\n**Warning: %s.**' % w
+    return text + '\n'
 
 
 LATE_START = 1.0   # s: a bag starting later than this after the clock misses part of the run
@@ -136,21 +318,43 @@ def _event(e):
     return (e['task'], e['robot'], fmt(e['t'], 2)) if e else (DASH, DASH, DASH)
 
 
+def _finished(m):
+    """True when the mission was verified and every task was done: the two mission events exist."""
+    co = m.get('completions') or {}
+    if m['verdict'].get('verified') is not True:
+        return False
+    return co.get('all_done') is not False and co.get('all_at_base') is not False
+
+
 def mission_events(m):
-    """The two events that end a mission and the gap between them, as Markdown lines."""
+    """The two events that end a mission and the gap between them, as Markdown lines; for a
+    mission that did not end (not verified, or a task never done), what is known instead."""
     co = m.get('completions') or {}
     done, base = co.get('last_done'), co.get('last_at_base')
-    lines = [md_table(['event', 'task', 'robot', 'sim time [s]'],
-                      [['last first completion anywhere: the last task done'] + list(_event(done)),
-                       ['arrival at BASE of the last first completion: the monitor\'s mission time']
-                       + list(_event(base))]) + '\n']
+    if _finished(m):
+        lines = [md_table(['event', 'task', 'robot', 'sim time [s]'],
+                          [['last first completion anywhere: the last task done'] + list(_event(done)),
+                           ['arrival at BASE of the last first completion: the monitor\'s mission time']
+                           + list(_event(base))]) + '\n']
+    else:
+        n = co.get('simple_tasks')
+        of = ' of %d' % n if n is not None else ''
+        lines = ['**The mission did not end**: %s. So there is no "last task done" and no mission '
+                 'time; the table gives the latest events the bag has.\n'
+                 % ('the monitor did not verify it (%s)' % fmt(m['verdict']['text'])
+                    if m['verdict'].get('verified') is not True else 'not every task was done'),
+                 md_table(['event', 'task', 'robot', 'sim time [s]'],
+                          [['latest first completion anywhere (%d%s tasks done)' % (co.get('tasks_completed') or 0, of)]
+                           + list(_event(done)),
+                           ['latest first completion to reach BASE before the verdict (%d%s tasks)'
+                            % (co.get('tasks_at_base') or 0, of)] + list(_event(base))]) + '\n']
     vt = m.get('verdict_mission_time')
-    if base and vt is not None:
+    if base and vt is not None and _finished(m):
         lines.append('The monitor\'s verdict gives %s s for the second event: its own clock when the '
                      'report arrived, rounded to 0.1 s. The bag\'s time is when the recorder received '
                      'the same message, which can differ by a clock step or two (here by %s s).\n'
                      % (fmt(vt, 2), fmt(abs(base['t'] - vt), 2)))
-    if co.get('gap') is not None:
+    if co.get('gap') is not None and _finished(m):
         lines.append('**Finding: BASE verified the mission %s s after the last task was done.** That '
                      'gap is the channel carrying the news: a completion reaches BASE only as a '
                      'TaskStatus relayed over the acoustic links, queued, delayed and possibly lost '
@@ -159,11 +363,33 @@ def mission_events(m):
                      'finished its work at the first time; command central could only know it at the '
                      'second.\n'
                      % (fmt(co['gap'], 2), fmt(co.get('delay_mean'), 2), fmt(co.get('delay_max'), 2)))
+    lines.extend(unfinished_lines(m))
     return lines
 
 
+def unfinished_lines(m):
+    """The tasks the mission still lacked at the verdict, as the monitor listed them."""
+    co = m.get('completions') or {}
+    mon = m.get('monitor') or {}
+    unfinished = co.get('unfinished')
+    if unfinished is None:
+        unfinished = mon.get('unfinished')
+    if not unfinished:
+        return [] if unfinished is not None or _finished(m) else \
+            ['_The bag has no mission tree and the monitor logged no summary: unfinished tasks unknown._\n']
+    text = '**Unfinished at the verdict** (no completion had reached BASE): %d task%s: %s.' % (
+        len(unfinished), '' if len(unfinished) == 1 else 's', fmt(unfinished))
+    if co.get('done_not_at_base'):
+        text += (' Of them done somewhere but never reported to BASE before the verdict: %s.'
+                 % fmt(co['done_not_at_base']))
+    if co.get('never_done') is not None:
+        text += ' Never done anywhere: %s.' % (fmt(co['never_done']) if co['never_done'] else 'none')
+    return [text + '\n']
+
+
 def completion_lines(m):
-    """Per-robot completions (with duplicates and what reached BASE) and their reconciliation."""
+    """Per-robot completions (with duplicates and what reached BASE) and their reconciliation
+    with the monitor's log."""
     co = m.get('completions') or {}
     mi = m['mission']
     per = co.get('per_robot') or {}
@@ -171,7 +397,7 @@ def completion_lines(m):
                     key=lambda r: m['robots'].index(r) if r in m['robots'] else len(m['robots']))
     lines = []
     dup = co.get('duplicated_tasks') or []
-    lines.append('Tasks completed: **%s** distinct tasks (%s of them reached BASE). %s\n' % (
+    lines.append('Tasks completed: **%s** distinct tasks (%s of them reached BASE before the verdict). %s\n' % (
         fmt(co.get('tasks_completed')), fmt(co.get('tasks_at_base')),
         ('The per-robot column sums to %d: %d task%s (%s) %s completed by more than one robot, and '
          'every robot that completed one is credited with it.'
@@ -188,8 +414,14 @@ def completion_lines(m):
         lines.append('"Tasks completed" counts a completion wherever it was recorded (any agent\'s '
                      'taskstatus, credited to the owner). "Reached BASE" is what the monitor counts and '
                      'logs ("Completed per robot"): a completion counts there only once its report '
-                     'arrived on /BASE/in/taskstatus, so a robot whose report was lost, still queued, or '
-                     'arrived after the verdict shows fewer there.\n')
+                     'arrived on /BASE/in/taskstatus at or before the verdict, so a robot whose report '
+                     'was lost or still queued shows fewer there.\n')
+    lines.append(monitor_agreement(m))
+    after = co.get('after_verdict') or []
+    if after:
+        lines.append('Arrived at BASE after the verdict (while the monitor lingered; not counted, as '
+                     'the monitor did not count them): %s.\n'
+                     % '; '.join('task %d from %s at %s s' % (a['task'], a['robot'], fmt(a['t'], 2)) for a in after))
     tasks = co.get('tasks') or []
     if tasks:
         def when(t, is_bound):   # a late recorder's first records may be old news: bounds
@@ -202,6 +434,21 @@ def completion_lines(m):
     if mi.get('decisions') is not None:
         lines.append('Decisions ("assigned" reports): %s.\n' % fmt(mi['decisions']))
     return lines
+
+
+def monitor_agreement(m):
+    """One line: does the report agree with what the monitor logged with its verdict?"""
+    mon = m.get('monitor') or {}
+    if mon.get('done') is None:
+        return '_The bag has no summary of the monitor (/rosout) to check these counts against._\n'
+    dis = (m.get('health') or {}).get('monitor_disagreements') or []
+    logged = mon.get('completed_per_robot') or {}
+    said = 'the monitor logged %d/%d tasks at BASE (%s) at %s s' % (
+        mon['done'], mon['total'], ', '.join('%s %d' % kv for kv in logged.items()) or 'none',
+        fmt(mon.get('summary_time'), 2))
+    if dis:
+        return '**These counts disagree with the monitor\'s log** (%s): %s.\n' % (said, '; '.join(dis))
+    return 'These counts agree with the monitor\'s log: %s.\n' % said
 
 
 def summary_conflicts(m, test):
@@ -223,41 +470,54 @@ def summary_packets(m):
 
 
 def summary_lines(m):
-    """The paragraph and tables at the top of report.md."""
+    """The paragraph and tables under the what-ran table; the thesis's numbers only for a
+    thesis test (thesis_check), else why there are none."""
     cfg = m.get('config') or {}
-    test = thesis_test(cfg)
+    th = m.get('thesis') or thesis_check(m)
+    test = th['test'] if th['thesis_test'] else None
     v = m['verdict']
     co = m.get('completions') or {}
     lines = ['## Summary\n']
+    verdict = ('**%s**' % v['text']) if v['text'] else 'no verdict recorded (run cut off?)'
     if cfg.get('present'):
-        what = ('Thesis Test %s (min dist %s m, max dist %s m, max %s bit/s, loss %s at max dist)'
-                % (test[-1], fmt(cfg.get('min_dist')), fmt(cfg.get('max_dist')), fmt(cfg.get('max_bps')),
-                   fmt(cfg.get('max_loss'))) if test else
-                'Channel %s (min dist %s m, max dist %s m, max %s bit/s)'
-                % (fmt(cfg.get('channel')), fmt(cfg.get('min_dist')), fmt(cfg.get('max_dist')),
-                   fmt(cfg.get('max_bps'))))
+        what = ('Thesis Test %s' % test[-1]) if test else 'Channel %s' % fmt(cfg.get('channel'))
         what += ' with %d AUVs and BASE, seed %s, mission `%s`' % (
             robot_count(m), fmt(cfg.get('seed')), os.path.basename(str(cfg.get('mission') or '')) or DASH)
     else:
         what = 'Run `%s` (configuration unknown)' % m['bag']
-    verdict = ('**%s**' % v['text']) if v['text'] else 'no verdict recorded (run cut off?)'
     text = '%s: %s.' % (what, verdict)
     done, base = co.get('last_done'), co.get('last_at_base')
-    if done:
+    n = co.get('simple_tasks')
+    if _finished(m) and done:
         text += (' %s distinct tasks were completed%s; the last task was done at %s s sim'
                  % (fmt(co.get('tasks_completed')),
                     ' (%d of them twice or more)' % len(co['duplicated_tasks']) if co.get('duplicated_tasks') else '',
                     fmt(done['t'], 2)))
-        if base:
+        if base and co.get('gap') is not None:
             text += (' and BASE learnt of the last completion at %s s, %s s later: the channel\'s delay '
                      'on the news, not work' % (fmt(base['t'], 2), fmt(co['gap'], 2)))
         text += '.'
-    text += (' Below, our numbers beside the thesis\'s for Test %s; the thesis reports one run per '
-             'test, and this is one run (one seed).' % test[-1] if test else
-             ' Below, our numbers beside the thesis\'s (its conflicts are per test, so none apply here).')
+    elif co:
+        text += (' %s%s tasks were completed somewhere%s, %s reached BASE before the verdict%s.'
+                 % (fmt(co.get('tasks_completed')), ' of %d' % n if n is not None else '',
+                    ' (the latest first completion at %s s)' % fmt(done['t'], 2) if done else '',
+                    fmt(co.get('tasks_at_base')),
+                    '; %d unfinished (listed in [Mission](#mission))' % len(co['unfinished'])
+                    if co.get('unfinished') else ''))
+    if test:
+        text += (' Below, our numbers beside the thesis\'s for Test %s; the thesis reports one run per '
+                 'test, and this is one run (one seed).' % test[-1])
+        if th.get('assumed'):
+            text += (' Not recorded in this bag, taken as the thesis\'s: %s.'
+                     % ', '.join('%s %s' % (k, {'mode': 'faithful', 'codec': 'ros'}.get(k, 'off'))
+                                 for k in th['assumed']))
+    else:
+        text += (' **No comparison with the thesis**: this is not one of its tests (%s).'
+                 % '; '.join(th['why_not']))
     lines.append(text + '\n')
-    lines.append(summary_conflicts(m, test))
-    lines.append(summary_packets(m))
+    if test:
+        lines.append(summary_conflicts(m, test))
+        lines.append(summary_packets(m))
     return lines
 
 
@@ -274,6 +534,12 @@ def pagerank_lines(m):
              'table timeout contributes nothing, so a cut-off agent falls to the floor (1-d)/N = %s '
              '(N = %s agents), while tables that arrive late keep old ranks alive.\n'
              % (fmt(ref.get('damping')), fmt(ref.get('floor'), 4), fmt(ref.get('agents')))]
+    if len(own) > MAX_LINES:
+        lines.insert(0, 'With %d agents (more than %d) the figure does not draw a line per agent: it shows the '
+                        'median of their own PageRanks (thick), the band from the 10 %% to the 90 %% quantile, '
+                        'the three agents farthest from the median (thin, in their colours) and the median of '
+                        'the centralised PageRank (dotted); the table below has every agent. The other '
+                        'per-agent figures do the same.\n' % (len(own), MAX_LINES))
     if own or central:
         agents = list(own) + [a for a in central if a not in own]
         rows = [[a, fmt(own.get(a), 4), fmt(central.get(a), 4)] for a in agents]
@@ -309,11 +575,19 @@ def delay_cell(t):
     return ('≥ ' if t.get('done_bound') else '') + fmt(t['delay'], 2)
 
 
-def causes_cells(causes):
-    """The three drop-cause cells, dashes when the bag does not carry them."""
+def cause_columns(m):
+    """The drop causes this run's tables show: the three of every run and each other cause
+    (faults, the wire format's rejects) that dropped something, so the cause columns always add
+    up to "dropped"."""
+    total = (m.get('drop_causes') or {}).get('total') or {}
+    return list(BASE_CAUSES) + [c for c in total if c not in BASE_CAUSES]
+
+
+def causes_cells(causes, columns=BASE_CAUSES):
+    """The drop-cause cells of ``columns``, dashes when the bag does not carry them."""
     if not causes:
-        return [DASH] * 3
-    return [causes['dropped_loss'], causes['dropped_range'], causes['dropped_queue']]
+        return [DASH] * len(columns)
+    return [causes.get(c, 0) for c in columns]
 
 
 def causes_note(m):
@@ -322,14 +596,21 @@ def causes_note(m):
         return ('Drops by cause are dashes: this bag\'s /channel/stats does not carry them (recorded '
                 'before LinkStats had dropped_loss/_range/_queue, or by a globalsync that did not fill '
                 'them, so they do not add up to dropped).')
-    return ('Drops by cause: lost (random) = the loss draw failed inside the band (probability rising '
-            'from 0 at min_dist to max_loss at max_dist); out of range = no bit rate when the message '
-            'would start (at or beyond max_dist, or a position not known yet); queue full = offered to a '
-            'link already holding max_queue messages (drop-tail).')
+    text = ('Drops by cause (they add up to "dropped"): lost (random) = the loss draw failed inside the '
+            'band (probability rising from 0 at min_dist to max_loss at max_dist); out of range = no bit '
+            'rate when the message would start (at or beyond max_dist, or a position not known yet); '
+            'queue full = offered to a link already holding max_queue messages (drop-tail).')
+    extra = [c for c in cause_columns(m) if c not in BASE_CAUSES]
+    if 'dropped_fault' in extra:
+        text += ' fault = dropped by a fault of the run (lost robot, blackout, extra loss).'
+    if any(c != 'dropped_fault' for c in extra):
+        text += (' bad tag, unknown sender, replay, sender mismatch, undecodable = frames a receiver '
+                 'rejected (wire format).')
+    return text
 
 
 def fault_lines(m):
-    """The faults of the run (issue 12, /scenario/faults), marked as bands on every figure."""
+    """The faults of the run (/scenario/faults), marked as bands on every figure."""
     spans = m.get('faults') or []
     if not spans:
         return []
@@ -341,22 +622,42 @@ def fault_lines(m):
             '(dropped_fault: lost robot, blackout, extra loss): %s.\n' % fmt(total.get('dropped_fault', 0))]
 
 
+def recorder_note(m):
+    """What the state table owes to the recorder: a shortfall of recorded deliveries (a live
+    rosbag record under load drops messages) is named, so "lost" is not read as the channel's."""
+    missing = ((m.get('health') or {}).get('recorder_missing') or {}).get('State') or {}
+    live = (m.get('config') or {}).get('runtime') == 'live'
+    if missing.get('missing'):
+        return ('**The bag lacks %d of the %d states the channel delivered** (%s): the recorder lost '
+                'them (a live `rosbag record` under load drops what it cannot write in time, see '
+                'docs/limitations.md), so "lost" below counts those too; the channel\'s own drops are '
+                'in [the packet table](#packet-size-and-channel-use-per-message-type-thesis-85).'
+                % (missing['missing'], missing['delivered'],
+                   _pct(missing['missing'] / missing['delivered']) if missing['delivered'] else DASH))
+    if live:
+        return ('A live recorder can miss messages under load; this bag holds every state delivery '
+                'the channel counted, so "lost" is the channel\'s.')
+    return ''
+
+
 def render_report(m):
     """report.md text from a metrics dict (see ``analysis.pipeline`` for its schema)."""
-    md = ['# %s\n' % title(m)]
+    md = ['# %s\n' % title(m), health_line(m)]
+    md.append('## What ran\n')
+    cfg = m['config']
+    if cfg.get('present'):
+        md.append(md_table(['setting', 'value'], what_ran_rows(m)) + '\n')
+        if cfg.get('not_recorded'):
+            md.append('"Not recorded": this bag\'s /scenario does not carry the setting (recorded '
+                      'before it did). Only the thesis comparison takes such a setting as the '
+                      'thesis\'s, and says so.\n')
+    else:
+        md.append('_No /scenario message in the bag; configuration unknown._\n')
+    md.append('Agents seen in the bag: %s; robots: %s.\n' % (fmt(m['agents']), fmt(m['robots'])))
     md.extend(summary_lines(m))
     md.append('Bag: `%s`%s. Duration %s s, %d messages. %s\n'
               % (m['source'], ' (run stopped early: read from a reindexed copy)' if m['reindexed'] else '',
                  fmt(m['duration']), m['messages'], time_base(m)))
-
-    md.append('## Configuration\n')
-    cfg = m['config']
-    if cfg.get('present'):
-        md.append(md_table(['setting', 'value'],
-                           [[_CONFIG_LABELS.get(k, k), fmt(cfg.get(k))] for k in CONFIG_KEYS]) + '\n')
-    else:
-        md.append('_No /scenario message in the bag; configuration unknown._\n')
-    md.append('Agents seen in the bag: %s; robots: %s.\n' % (fmt(m['agents']), fmt(m['robots'])))
 
     md.extend(fault_lines(m))
     md.append('## Monitor verdict\n')
@@ -365,9 +666,13 @@ def render_report(m):
         md.append('_No /BASE/mission_status message (run cut off before the verdict?)._\n')
     else:
         md.append('**%s** (published at %s s)\n' % (fmt(v['text']), fmt(v['time'], 2)))
-        md.append('The monitor\'s mission time is when the last task\'s first completion reached BASE; '
-                  'it is the second of the two events in [Mission](#mission), where the gap to the '
-                  'first is named.\n')
+        if v.get('verified'):
+            md.append('The monitor\'s mission time is when the last task\'s first completion reached BASE; '
+                      'it is the second of the two events in [Mission](#mission), where the gap to the '
+                      'first is named.\n')
+        else:
+            md.append('Not verified, so there is no mission time; [Mission](#mission) lists the '
+                      'unfinished tasks.\n')
 
     figs = m['figures']
     md.append('## PageRank over time\n')
@@ -434,7 +739,7 @@ def render_report(m):
         md.append('Every state an agent sent on out/state is one offer to every other agent; it is '
                   'delivered when the receiver\'s in/state carries it. Band by the distance when sent: '
                   'inside min_dist the thesis\'s channel is unlimited (no airtime, no loss), so nothing '
-                  'there should be lost or late beyond a clock step.\n')
+                  'there should be lost or late beyond a clock step. %s\n' % recorder_note(m))
         md.append(md_table(['band', 'offered', 'delivered', 'lost', 'lost share', 'latency median [s]',
                             'p95 [s]', 'max [s]'],
                            [[b, sd[b]['offered'], sd[b]['delivered'], sd[b]['lost'], fmt(sd[b]['lost_share']),
@@ -452,13 +757,14 @@ def render_report(m):
                      BPS_ALL_LINKS_NOTE % (' = %s bit/s' % fmt(m['config'].get('max_bps'))
                                            if m['config'].get('max_bps') is not None else '')))
         type_causes = (m.get('drop_causes') or {}).get('types') or {}
+        columns = cause_columns(m)
         md.append(md_table(['message', 'topic', 'size [B]', 'basis', 'offered', 'delivered', 'dropped']
-                           + DROP_CAUSE_HEADERS +
+                           + [CAUSE_LABELS.get(c, c) for c in columns] +
                            ['bps offered (all links)', 'bps delivered (all links)', 'bps per link',
                             'bps per sender'],
                            [[MESSAGE_LABELS.get(name, name), r['topic'], fmt(r['mean_bytes'], 1), fmt(r['basis']),
                              r['offered_msgs'], r['delivered_msgs'], r['dropped_msgs']]
-                            + causes_cells(type_causes.get(name)) +
+                            + causes_cells(type_causes.get(name), columns) +
                             [fmt(r['bps_offered'], 1), fmt(r['bps_delivered'], 1), fmt(r['bps_per_link'], 1),
                              fmt(r['bps_per_sender'], 1)] for name, r in p['types'].items()]) + '\n')
         md.append(causes_note(m) + '\n')
@@ -472,11 +778,12 @@ def render_report(m):
     md.append('## Links: delivered, dropped and latency\n')
     if m['links']:
         link_causes = {(src, dst): c for src, dst, c in (m.get('drop_causes') or {}).get('links', [])}
-        md.append(md_table(['src', 'dst', 'offered', 'delivered', 'dropped'] + DROP_CAUSE_HEADERS +
+        columns = cause_columns(m)
+        md.append(md_table(['src', 'dst', 'offered', 'delivered', 'dropped'] + [CAUSE_LABELS.get(c, c) for c in columns] +
                            ['drop rate', 'delivered [B]', 'dropped [B]', 'mean latency [s]', 'max latency [s]',
                             'queue'],
                            [[r['src'], r['dst'], r['offered_msgs'], r['delivered_msgs'], r['dropped_msgs']]
-                            + causes_cells(link_causes.get((r['src'], r['dst']))) +
+                            + causes_cells(link_causes.get((r['src'], r['dst'])), columns) +
                             [fmt(r['drop_rate']), r['delivered_bytes'], r['dropped_bytes'],
                              fmt(r['mean_latency']), fmt(r['max_latency']), r['queue_length']]
                             for r in m['links']]) + '\n')

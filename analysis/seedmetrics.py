@@ -1,4 +1,4 @@
-"""Per-seed numbers for the thesis's claims that metrics.json does not carry (issue 11).
+"""Per-seed numbers for the thesis's claims that metrics.json does not carry.
 
 ``compute(run)`` takes an ``analysis.bagreader.RunData`` and returns plain data for one seed's
 metrics.json under ``seed_metrics`` (the pipeline's hook: ``m['seed_metrics'] =
@@ -47,14 +47,13 @@ import os
 import yaml
 
 from analysis import derived, metrics
+from swarm_runtime.launch_args import package_dir
 
 SCHEMA = 1
 WINDOW = 10.0      # s: volatility grid
 WARMUP = 60.0      # s: volatility is measured from here on
 TOLERANCE = 0.01   # relative distance to the centralised PageRank counted as converged
 DAMPING = 0.85     # config/trust.yaml, when /scenario does not carry it
-_MISSION_YAML = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                             'config', 'mission.yaml')
 
 
 def _value_at(times, values, t):
@@ -200,7 +199,7 @@ def _round_period(scenario):
     source = 'scenario'
     if bid is None or auction is None:
         try:
-            with open(_MISSION_YAML) as f:
+            with open(os.path.join(package_dir(), 'config', 'mission.yaml')) as f:
                 cfg = yaml.safe_load(f) or {}
         except OSError:
             cfg = {}

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark of the batch runner (issue 9): 3 AUVs + BASE, Test 2, the default mission, to the
+"""Benchmark of the batch runner: 3 AUVs + BASE, Test 2, the default mission, to the
 monitor's verdict, in one process pinned to one core. Prints numbers; asserts nothing.
 
   real-time factor = sim s / wall s (goal >= 50x); also sim s / CPU s of this process, which
@@ -16,21 +16,17 @@ import cProfile
 import io
 import os
 import pstats
-import sys
 import tempfile
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, '..', 'src'))
-
-from swarm_main.batch.cli import scenario_values  # noqa: E402
-from swarm_main.batch.runner import BatchRun  # noqa: E402
+from swarm_runtime.batch.cli import scenario_values
+from swarm_runtime.batch.runner import BatchRun
 
 GROUPS = [   # (label, substrings of the profiled function's file name), first match wins
     ('bag writing (rosbag)', ('rosbag/',)),
     ('message (de)serialisation (genpy, generated classes)', ('genpy/', '/msg/_', '/srv/_', 'struct')),
-    ('batch runtime (scheduler, delivery, contexts)', ('swarm_main/batch/',)),
-    ('channel model (globalsync)', ('swarm_main/channel.py', 'swarm_main/nodes/globalsync.py')),
+    ('batch runtime (scheduler, delivery, contexts)', ('swarm_runtime/batch/',)),
+    ('channel model (globalsync)', ('swarm_main/channel/model.py', 'swarm_main/nodes/globalsync.py')),
     ('PageRank and trust', ('pagerank_trust/',)),
     ('state sync', ('state_sync.py', 'statemessagemanagement.py', 'localstatemessage.py')),
     ('task allocation', ('task_allocation/',)),

@@ -6,7 +6,8 @@ simulated part, CPU
 time of every process of the scenario (user + system, from the runner's children), and the
 achieved real-time factor (sim seconds / wall seconds of the simulated part).
 Usage: bench/bench_clock.py [--sim-seconds 600] [--speeds 1 5 10] [--agents 3] [--channel test2]
-Needs the workspace sourced (make bench does it).
+Needs the workspace sourced (make bench does it). The runs end at the clock's duration before the
+mission is verified, so their exit status is 1 (not verified); anything else is a failed run.
 """
 import argparse
 import os
@@ -16,14 +17,13 @@ import subprocess
 import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-RUNNER = os.path.join(HERE, '..', 'scripts', 'run_scenario')
+RUNNER = [sys.executable, '-m', 'swarm_runtime.programs.run_scenario']
 
 
 def run_once(speed, sim_seconds, agents, channel, log_dir):
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.time()
-    proc = subprocess.run([RUNNER, 'agents:=%d' % agents, 'channel:=%s' % channel,
+    proc = subprocess.run(RUNNER + ['agents:=%d' % agents, 'channel:=%s' % channel,
                            'speed:=%g' % speed, 'duration:=%g' % sim_seconds,
                            # the mission must not end the run early: no mission monitor verdict
                            # before `duration` (the default mission takes longer than 10 min)

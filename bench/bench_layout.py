@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""Benchmark of the live layouts (issue 10): layout:=node (a process per node) against
-layout:=agent (a process per agent), through scripts/run_scenario. Prints numbers, asserts nothing.
+"""Benchmark of the live layouts: layout:=node (a process per node) against layout:=agent (a
+process per agent), through run_scenario. Prints numbers, asserts nothing.
 
-Each run is one `run_scenario ... layout:=L` with no bag and no time limit, watched from here:
+Each run is one `run_scenario ... layout:=L` with no bag and no time limit, watched from here (it
+ends at --duration unverified, so its exit status is 1; anything else is a failed run):
 * the real-time factor: the clock's `clock: reached duration ... (real-time factor F)` line, or
   its last `progress: sim T s, real-time factor F, ...` line (both are sim s / wall s since sim
   time started, the clock's own figure);
@@ -19,7 +20,7 @@ Modes (source build/setup.bash first; one live run at a time):
     For each layout, speeds in increasing order until one is not held (achieved < 0.95 x
     speed): the highest speed held, CPU s and memory at each.
   bench/bench_layout.py --agents 50 --channel test4 --speed 1 --duration 180 [--layout agent]
-    One run (the issue's gate: the last progress line's real-time factor >= 0.95, memory
+    One run (the scale gate: the last progress line's real-time factor >= 0.95, memory
     <= 100 MB per agent). Prints the last progress line, its real-time factor and memory per agent.
   bench/bench_layout.py --cost 3,10,20 --duration 60 [--speed 1] [--json live.json]
     CPU s per sim s against N in both layouts; --json writes {"node": {N: cpu}, "agent": {...}}
@@ -38,8 +39,7 @@ import sys
 import threading
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-RUNNER = os.path.join(HERE, '..', 'scripts', 'run_scenario')
+RUNNER = [sys.executable, '-m', 'swarm_runtime.programs.run_scenario']
 TICK = os.sysconf('SC_CLK_TCK')
 PAGE_KB = os.sysconf('SC_PAGE_SIZE') / 1024.0
 
@@ -221,7 +221,7 @@ def py_spy_profile(pid, seconds=15, top=12):
 # -- one run ----------------------------------------------------------------------------------
 
 def run(layout, agents, channel, speed, duration, step, nice=10, logs=None, profile=False):
-    argv = [sys.executable, RUNNER, 'layout:=%s' % layout, 'agents:=%d' % agents,
+    argv = RUNNER + ['layout:=%s' % layout, 'agents:=%d' % agents,
             'channel:=%s' % channel, 'speed:=%g' % speed, 'duration:=%g' % duration,
             'step:=%g' % step, 'time_limit:=0']
     t0 = time.time()

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Benchmark of how the batch runner's cost grows with the swarm (issue 10): Test 4, agents:=N.
+"""Benchmark of how the batch runner's cost grows with the swarm: Test 4, agents:=N.
 
 For each N, one batch run (no bag unless --bag) in a forked child pinned to one core, to
 ``--duration`` sim s (or the monitor's verdict): from the start of the event loop on, CPU s per
@@ -29,13 +29,9 @@ import sys
 import tempfile
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, '..', 'src'))
-sys.path.insert(0, HERE)
-
-from bench_batch import group_profile  # noqa: E402
-from swarm_main.batch.cli import scenario_values  # noqa: E402
-from swarm_main.batch.runner import BatchRun  # noqa: E402
+from bench_batch import group_profile   # bench/ comes first on the path when this file is run
+from swarm_runtime.batch.cli import scenario_values
+from swarm_runtime.batch.runner import BatchRun
 
 
 LIST_LIMIT = 64   # config/state_sync.yaml and trust.yaml max_entries
@@ -43,7 +39,7 @@ LIST_LIMIT = 64   # config/state_sync.yaml and trust.yaml max_entries
 
 def make_run(opts, n, bag):
     argv = ['channel:=%s' % opts.channel, 'agents:=%d' % n, 'seed:=%d' % opts.seed,
-            'duration:=%g' % opts.duration, 'time_limit:=%g' % max(opts.duration * 2, 3000.0)]
+            'duration:=%g' % opts.duration, 'time_limit:=0']   # duration ends it (status 1 unless verified)
     if bag:
         argv.append('bag:=%s' % bag)
     args = scenario_values(argv)
@@ -209,7 +205,7 @@ def main():
     ns = [int(x) for x in opts.agents.split(',') if x.strip()]
     # Import every node class before forking: each child then runs the code as it was when
     # the benchmark started (so editing the tree during a long sweep cannot mix versions).
-    from swarm_main.node_registry import NODES, node_class
+    from swarm_runtime.node_table import NODES, node_class
     for name in NODES:
         node_class(name)
     print('batch scale benchmark: %s, seed %d, %g sim s per run, one core, %s'

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Issue 14's measurements: wire format, authentication, intruder, selfish agents (no asserts).
+"""The wire-format measurements: wire format, authentication, intruder, selfish agents (no asserts).
 
     python3 bench/bench_wire.py [--out DIR] [--seeds 0-9] [--only packets,test2,rounding,intruder,selfish]
                                 [--no-run]
@@ -16,7 +16,7 @@ sizes to DIR/packets.json, which analysis/multiseed.py puts into summary.md):
   rounding  from the exact (ros) bags: how often float16 bids change a round's winner, uint16
             authority changes a conflict's outcome, 8-bit trust changes a PageRank order
   intruder  config/faults/intruder.yaml with auth off and on (compact codec)
-  selfish   each strategy of swarm_main.adversary for robot2, and each bound (swarm_main.bounds,
+  selfish   each strategy of swarm_main.world.adversary for robot2, and each bound (task_allocation.bounds,
             receiver authority), against the same seed without the selfish agent
 --no-run prints the tables from the bags that exist. Every cell with seeds is mean +- sd over
 the seeds (n given).
@@ -38,18 +38,17 @@ import rosbag
 import rospy
 import yaml
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-PKG = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(PKG, 'src'))
-sys.path.insert(0, PKG)
-from swarm_main.codec import AUTH_SCALE, TRUST_SCALE  # noqa: E402
+from swarm_main.channel.codec import AUTH_SCALE, TRUST_SCALE
+from swarm_runtime.launch_args import package_dir
+
+PKG = package_dir()
 
 THESIS = {'state': 83, 'statestamp': 88, 'TrustTable': 30, 'bid': 33, 'taskstatus': 41, 'task': None}
 GOAL = {'state': 40, 'statestamp': 44, 'TrustTable': 15, 'bid': 16, 'taskstatus': 20, 'task': None}
 TOPICS = ('state', 'statestamp', 'TrustTable', 'bid', 'taskstatus', 'task')
-# No duration:=0: a run ends at scenario.launch's default duration, 600 sim s, so "verified" means
-# verified within 600 s (every mission time measured is below it).
-T2 = ['channel:=test2', 'time_limit:=3000']
+# "Verified" means verified within 600 sim s (every mission time measured is below it): the
+# monitor ends an unverified run there (status 1).
+T2 = ['channel:=test2', 'duration:=0', 'time_limit:=600']
 
 MODE = {'plan': False, 'run': True}
 JOBS = []   # (priority, seed, order, name, args) of the runs the tables need and that have no bag yet
@@ -77,7 +76,7 @@ def execute(out):
     for _, _, _, name, args in sorted(JOBS):
         d = os.path.join(out, name)
         os.makedirs(d, exist_ok=True)
-        cmd = ['nice', '-n', '15', sys.executable, '-m', 'swarm_main.batch', 'bag:=' + os.path.join(d, 'run.bag')] + args
+        cmd = ['nice', '-n', '15', sys.executable, '-m', 'swarm_runtime.batch', 'bag:=' + os.path.join(d, 'run.bag')] + args
         with open(os.path.join(d, 'run.log'), 'w') as log:
             status = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=PKG)
         print('bench_wire: %s status %d' % (name, status), file=sys.stderr)
@@ -521,7 +520,7 @@ def main():
     p.add_argument('--only', default='packets,test2,rounding,intruder,selfish')
     p.add_argument('--no-run', action='store_true', help='only print the tables of the bags that exist')
     a = p.parse_args()
-    from swarm_main.batch.cli import parse_seeds
+    from swarm_runtime.batch.cli import parse_seeds
     seeds = parse_seeds(a.seeds)
     parts = [x for x in a.only.split(',') if x]
     unknown = [x for x in parts if x not in PARTS]
@@ -539,7 +538,7 @@ def main():
         execute(a.out)
     text = io.StringIO()
     with contextlib.redirect_stdout(text):
-        print('## Issue 14 measurements (bench/bench_wire.py --seeds %s)' % a.seeds)
+        print('## Wire-format measurements (bench/bench_wire.py --seeds %s)' % a.seeds)
         for part in parts:
             PARTS[part](a.out, seeds)
     sys.stdout.write(text.getvalue())

@@ -1,7 +1,7 @@
-# The `mode:=improved` preset (issue 13: the fixes the thesis's conclusions 9-10 call for).
+# The `mode:=improved` preset (the fixes the thesis's conclusions 9-10 call for).
 # scenario.launch loads this file into /scenario/improved; each key overrides the option of the
-# same name that a node reads from config/mission.yaml or trust.yaml (swarm_main.modes.option).
-# Keys not listed keep their faithful value. Measured choice: see the report of issue 13.
+# same name that a node reads from config/mission.yaml or trust.yaml (swarm_runtime.options.option).
+# Keys not listed keep their faithful value. Measured choice: see docs/improved.md.
 arbitration: bid            # authority: same total order on every agent, best bid first (not PageRank)
 bid_rule: finish_time       # bidding: bid = -(time own route would end with the task inserted), min-max;
                             # finish times, unlike route lengths, compare across bid times (report3_13)

@@ -13,7 +13,7 @@ start: 0.0              # s: round 0 starts here
 area: [[-100.0, -100.0, -50.0], [100.0, 100.0, 0.0]]   # m, [min corner, max corner], mission.DEFAULT_AREA
 release_per_round: 1    # simple tasks each meta-task releases per round; 0 = all at the first round
 task_rate: 0.5          # Task messages per second on out/task: new ones first, then round-robin
-resend_rate: 0.0        # issue 13 option: Task re-sends per second once every released task went out
+resend_rate: 0.0        # improved mode option: Task re-sends per second once every released task went out
                         # once (0 = task_rate, the thesis's one rate); lets new tasks go out fast
                         # without the round-robin re-sends filling a slow link
 send_jitter: 0.5        # taskfeed, auction, authority: each gap between sends on the channel is
@@ -24,11 +24,11 @@ min_distance: 0.1       # m: distance floor of task utility (planning.DEFAULT_MI
 plan_rate: 1.0          # plan, plan_utility, task_utility republished; late market tasks bid on
 max_tasks: 4096         # most tasks an agent keeps from Task / TaskStatus messages
 bid_rule: utility       # utility: U(plan with task) - U(plan without), greedy plan (thesis 7.5, 7.6.1);
-                        # makespan (issue 13): -(own route length with the task inserted at its
+                        # makespan: -(own route length with the task inserted at its
                         # cheapest place), route = nearest neighbour + 2-opt (task_allocation.routing);
-                        # finish_time (issue 13): the same as the finish time -(now + length / bid_speed)
+                        # finish_time: the same as the finish time -(now + length / bid_speed)
 bid_speed: 0.5          # m/s: the speed bid_rule finish_time assumes (config/simulator.yaml max_speed)
-claim_hold: 0.0         # s: 0 = thesis; > 0 (issue 13): a task decided for this robot is executed only
+claim_hold: 0.0         # s: 0 = thesis; > 0: a task decided for this robot is executed only
                         # this long after its decision, so a better competing claim can still arrive
 
 # --- auction (every agent)
@@ -36,30 +36,30 @@ relay_rate: 2.0         # bids relayed per second on out/bid at most
 max_outbox: 50          # bids waiting to be relayed; the oldest goes when full
 service_timeout: 2.0    # wall s to wait for the CostToSell service
 award: per_task         # per_task: every task goes to its best bid (thesis B.2.6); one_per_bidder, self_claim, base_sequential
-                        # (issue 13): per round at most one new task per robot, best bid first
-claim_contact: 0.0      # s: 0 = off (thesis); > 0 (issue 13, adaptive autonomy, award self_claim): a
+                        # (improved mode): per round at most one new task per robot, best bid first
+claim_contact: 0.0      # s: 0 = off (thesis); > 0 (improved mode, adaptive autonomy, award self_claim): a
                         # robot that has not heard every other robot for this long claims no new task
-seed_plan: 0.0          # s: 0 = off (thesis); > 0 (issue 13, BASE pre-assignment): while BASE holds a state
+seed_plan: 0.0          # s: 0 = off (thesis); > 0 (improved mode, BASE pre-assignment): while BASE holds a state
                         # of every robot this fresh it allocates its market centrally (min-max insertion),
                         # and an auction decides a task only after it has been on its market this long
 seed_wait: 0.0          # s: with seed_plan, how long a task waits on a robot's market for a seed before
                         # the robot may claim it; 0 = seed_plan
-reauction: true         # true: re-auction when a bid beats CostToSell (thesis B.2.6); false (issue 13): never
+reauction: true         # true: re-auction when a bid beats CostToSell (thesis B.2.6); false: never
 
 # --- authority (every agent)
 rebroadcast_rate: 0.5   # TaskStatus records re-sent per second on out/taskstatus
 recent_count: 3         # every second re-send: one of the 3 tasks that changed last (0 = off)
 allow_self_refresh: true  # a decider may refresh its own decision (authority.DecisionTable)
-arbitration: authority  # authority: higher PageRank overturns (thesis 7.4); bid (issue 13): one
+arbitration: authority  # authority: higher PageRank overturns (thesis 7.4); bid: one
                         # total order on every agent, higher bid first (authority.order_key)
 equal_authority: keep   # a tie in authority: keep = the standing decision stays (thesis 7.4: only
                         # a higher authority alters it); it can split the tables for ever (Test 4
                         # seed 2). Options: bid = the higher bid, then the decider whose name
                         # sorts first; decider = the name alone (authority.py)
 authority: claimed      # claimed (thesis): a received decision keeps the authority its decider claims;
-                        # receiver (issue 14): this agent's own PageRank of the decider replaces it,
+                        # receiver: this agent's own PageRank of the decider replaces it,
                         # which bounds a selfish agent's claim (report3_14; config/options/receiver_authority.yaml)
-owner_timeout: 90.0     # recovery:=true (issue 12): s without a state of a task's owner before an
+owner_timeout: 90.0     # recovery:=true: s without a state of a task's owner before an
                         # agent releases the owner's unfinished tasks. States go out at 1 Hz, but a
                         # live robot out of range is silent for long: up to 67 s in no-fault Test 4
                         # runs (5 seeds; Test 1: 2 s), so 90 s keeps live owners (report_12)

@@ -4,4 +4,4 @@ base_position: [0.0, 0.0, 0.0]  # m, odom frame; BASE does not move
 robot_prefix: robot             # robots are robot1..robotN
 wiring_timeout: 120.0           # wall s: at start-up every node waits this long at most until each
                                 # subscription whose publisher is part of the scenario is connected,
-                                # re-subscribing if needed (swarm_main.ros_runtime.Wiring)
+                                # re-subscribing if needed (swarm_runtime.ros_runtime.Wiring)

@@ -3,7 +3,7 @@ state_rate: 1.0         # Hz sim: local state compiled into `state` (localstatem
 send_rate: 1.0          # Hz sim: one state on out/state (relayed or our own)
 statestamp_rate: 0.5    # Hz sim: our timestamp list on out/statestamp
 states_rate: 1.0        # Hz sim: every known state republished on `states`
-states_all_up_to: 11    # agents: with more, `states` carries only the states that changed since the last (issue 10)
+states_all_up_to: 11    # agents: with more, `states` carries only the states that changed since the last
 relay_threshold: 2.0    # s: relay a state when a neighbour's copy is older than ours by more
 reward_k: 0.75          # K of the trust reward, 0.5 < K < 1 (7.3.1)
 max_entries: 256        # longest IdStampArray accepted from another agent (64 stopped relaying above 63 AUVs)

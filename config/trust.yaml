@@ -1,9 +1,9 @@
 # trust, trusttimespagerank and mypagerank defaults (thesis 7.3, B.3).
 RewardExpiration: 30.0          # s: a trust reward counts for this long (B.3.2)
 external_contact_timeout: 5.0   # s: trust only agents we exchanged trust packets with lately
-contact_fade: 0.0               # s: 0 = thesis (trust drops to 0 after the timeout); > 0 (issue 13):
+contact_fade: 0.0               # s: 0 = thesis (trust drops to 0 after the timeout); > 0:
                                 # trust then fades linearly to 0 over this long (continuous)
-battery_reward: 0.0             # 0 = off (thesis); > 0 (issue 13): each robot earns this x battery/100 per
+battery_reward: 0.0             # 0 = off (thesis); > 0: each robot earns this x battery/100 per
                                 # trust period from its states' battery level (pagerank_trust.battery)
 base_trust: 1.0                 # constant trust every agent gives BASE (7.3.2)
 trust_rate: 0.5                 # Hz sim: TrustTable published (thesis: 0.5 Hz, 120 bps)

@@ -10,17 +10,16 @@
     <param name="agent_name" value="$(arg agent)"/>
 
     <group if="$(eval layout == 'node')">
-      <!-- SECTION swarm_main (owner: foundation) -->
+      <!-- BASE: the mission file, command central's monitor. Robots: the vehicle's goal, bidding,
+           execution and swarm-follow. Every agent: state sync, trust, PageRank, auction and
+           authority check. -->
+      <!-- BEGIN node_table: node layout -->
       <node pkg="adaptive_autonomy" type="localstatemessage" name="localstatemessage" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/state_sync.yaml"/>
       </node>
       <node pkg="adaptive_autonomy" type="statemessagemanagement" name="statemessagemanagement" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/state_sync.yaml"/>
       </node>
-      <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="movetogoal" name="movetogoal" required="true"/>
-      <!-- END SECTION swarm_main -->
-
-      <!-- SECTION pagerank_trust (owner: state sync / trust / PageRank) -->
       <node pkg="adaptive_autonomy" type="trust" name="trust" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/trust.yaml"/>
       </node>
@@ -28,15 +27,8 @@
       <node pkg="adaptive_autonomy" type="mypagerank" name="mypagerank" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/trust.yaml"/>
       </node>
-      <!-- END SECTION pagerank_trust -->
-
-      <!-- SECTION task_allocation (owner: mission) -->
-      <!-- BASE: the mission file, command central's monitor. Robots: bidding, execution and
-           swarm-follow. Every agent: auction and authority check. Defaults: config/mission.yaml. -->
+      <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="movetogoal" name="movetogoal" required="true"/>
       <node if="$(arg is_base)" pkg="adaptive_autonomy" type="taskfeed" name="taskfeed" required="true" output="screen">
-        <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
-      </node>
-      <node if="$(arg is_base)" pkg="adaptive_autonomy" type="monitor" name="monitor" required="true" output="screen">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       </node>
       <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="bidding" name="bidding" required="true">
@@ -54,24 +46,30 @@
       <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="swarmfollow" name="swarmfollow" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       </node>
-      <!-- END SECTION task_allocation -->
+      <node if="$(arg is_base)" pkg="adaptive_autonomy" type="monitor" name="monitor" required="true" output="screen">
+        <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+      </node>
+      <!-- END node_table: node layout -->
     </group>
 
-    <!-- layout:=agent (issue 10): nodes/agent runs every node class of config/nodes.yaml's list
-         for this agent in one rospy process (swarm_main.agent_process); each class's private
-         parameters come from the same files as above, at the same names (/<agent>/<node>/...). -->
+    <!-- layout:=agent: nodes/agent runs every node class of config/nodes.yaml's list
+         for this agent in one rospy process (swarm_runtime.agent_process); each class's private
+         parameters come from the same files as in the node layout, at the same names
+         (/<agent>/<node>/...). -->
     <group if="$(eval layout == 'agent')">
+      <!-- BEGIN node_table: agent layout -->
       <rosparam command="load" ns="localstatemessage" file="$(find adaptive_autonomy)/config/state_sync.yaml"/>
       <rosparam command="load" ns="statemessagemanagement" file="$(find adaptive_autonomy)/config/state_sync.yaml"/>
       <rosparam command="load" ns="trust" file="$(find adaptive_autonomy)/config/trust.yaml"/>
       <rosparam command="load" ns="mypagerank" file="$(find adaptive_autonomy)/config/trust.yaml"/>
       <rosparam if="$(arg is_base)" command="load" ns="taskfeed" file="$(find adaptive_autonomy)/config/mission.yaml"/>
-      <rosparam if="$(arg is_base)" command="load" ns="monitor" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam unless="$(arg is_base)" command="load" ns="bidding" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam command="load" ns="auction" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam command="load" ns="authority" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam unless="$(arg is_base)" command="load" ns="execution" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam unless="$(arg is_base)" command="load" ns="swarmfollow" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+      <rosparam if="$(arg is_base)" command="load" ns="monitor" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+      <!-- END node_table: agent layout -->
       <!-- BASE's process prints to the screen, as its taskfeed and monitor do in the node layout. -->
       <node if="$(arg is_base)" pkg="adaptive_autonomy" type="agent" name="agent" required="true" output="screen"/>
       <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="agent" name="agent" required="true"/>

@@ -11,12 +11,12 @@
   <arg name="step" default="0.05" doc="sim seconds per clock tick, a number > 0; the clock ticks speed/step times per wall second"/>
   <arg name="mission" default="$(find adaptive_autonomy)/config/missions/default.yaml" doc="mission file (a task tree, format in src/task_allocation/mission.py), checked before sim time starts"/>
   <arg name="time_limit" default="0" doc="sim seconds after which the mission monitor ends the run, MISSION NOT VERIFIED unless verified by then; 0 = no limit"/>
-  <arg name="faults" default="" doc="fault file (YAML, format in src/swarm_main/faults.py: lost robots, blackouts, extra loss), checked at start-up; empty = no faults"/>
+  <arg name="faults" default="" doc="fault file (YAML, format in src/swarm_main/world/faults.py: lost robots, blackouts, extra loss), checked at start-up; empty = no faults"/>
   <arg name="recovery" default="false" doc="owner liveness (true/false): an agent that hears no state of a task's owner for owner_timeout sim s releases its unfinished tasks; false = the thesis's behaviour"/>
-  <arg name="mode" default="faithful" doc="faithful (the thesis), improved (issue 13's preset, config/improved.yaml: bid-ordered arbitration, makespan bids, all tasks released at once, faster rounds, continuous trust) or the path of a yaml in improved.yaml's format (to measure one option alone)"/>
+  <arg name="mode" default="faithful" doc="faithful (the thesis), improved (the improved preset, config/improved.yaml: bid-ordered arbitration, makespan bids, all tasks released at once, faster rounds, continuous trust) or the path of a yaml in improved.yaml's format (to measure one option alone)"/>
   <arg name="view" default="false" doc="true: also run the visualizer (RViz markers on /view/markers; open RViz with make view); false: no view"/>
-  <arg name="codec" default="" doc="wire format of the channel: ros (ROS serialisation, the faithful packet sizes) or compact (swarm_main.codec); empty = config/channel.yaml's (ros)"/>
-  <arg name="auth" default="" doc="authenticated frames, true/false: sequence number and 4-byte HMAC tag per frame (swarm_main.auth); empty = config/channel.yaml's (false)"/>
+  <arg name="codec" default="" doc="wire format of the channel: ros (ROS serialisation, the faithful packet sizes) or compact (swarm_main.channel.codec); empty = config/channel.yaml's (ros)"/>
+  <arg name="auth" default="" doc="authenticated frames, true/false: sequence number and 4-byte HMAC tag per frame (swarm_main.channel.auth); empty = config/channel.yaml's (false)"/>
   <arg name="keys" default="" doc="key file (yaml: agent -> hex key) for auth:=true; empty = keys derived from the seed, written to keys.yaml next to the bag"/>
   <arg name="layout" default="node" doc="processes: node (one rospy process per node) or agent (one per agent, running all its node classes; same topics, parameters and bags)"/>
   <arg name="channel_file" default="$(eval channel if channel.endswith('.yaml') else find('adaptive_autonomy') + '/config/channels/' + channel + '.yaml')"/>
@@ -37,32 +37,37 @@
   <param name="/scenario/faults" value="$(eval faults if faults == '' or faults.startswith('/') else env('PWD') + '/' + faults)"/>
   <param name="/scenario/recovery" value="$(arg recovery)"/>
 
+  <!-- The global nodes and their config files (generated from swarm_runtime.node_table); the
+       visualizer (the live view) is an observer: not in config/nodes.yaml, so sim time never
+       waits for it. -->
+  <!-- BEGIN node_table: global nodes -->
   <node pkg="adaptive_autonomy" type="clock" name="clock" required="true" output="screen">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/clock.yaml"/>
-    <param name="speed" value="$(arg speed)"/>
-    <param name="step" value="$(arg step)"/>
-    <param name="duration" value="$(arg duration)"/>
-    <rosparam param="wait_for_registered" subst_value="true">$(eval "['/record']" if bag != '' else "[]")</rosparam>
   </node>
-
   <node pkg="adaptive_autonomy" type="globalsync" name="globalsync" required="true" output="screen">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/channel.yaml"/>
-    <rosparam command="load" file="$(arg channel_file)"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param if="$(eval codec != '')" name="codec" value="$(arg codec)"/>
-    <param if="$(eval auth != '')" name="auth" value="$(arg auth)"/>
-    <param name="keys" value="$(eval keys if keys == '' or keys.startswith('/') else env('PWD') + '/' + keys)"/>
-    <param name="output" value="$(arg bag_path)"/>
   </node>
-
   <node pkg="adaptive_autonomy" type="vehicle_simulator" name="vehicle_simulator" required="true" output="screen">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/simulator.yaml"/>
   </node>
-
-  <!-- The global bidding clock (B.2.4), a simulation convenience. -->
   <node pkg="adaptive_autonomy" type="biddingstate" name="biddingstate" required="true">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
   </node>
+  <node if="$(arg view)" pkg="adaptive_autonomy" type="visualizer" name="visualizer">
+    <rosparam command="load" file="$(find adaptive_autonomy)/config/visualizer.yaml"/>
+  </node>
+  <!-- END node_table: global nodes -->
+  <!-- What the launch arguments set over the config files above. -->
+  <param name="/clock/speed" value="$(arg speed)"/>
+  <param name="/clock/step" value="$(arg step)"/>
+  <param name="/clock/duration" value="$(arg duration)"/>
+  <rosparam param="/clock/wait_for_registered" subst_value="true">$(eval "['/record']" if bag != '' else "[]")</rosparam>
+  <rosparam command="load" ns="/globalsync" file="$(arg channel_file)"/>
+  <param name="/globalsync/seed" value="$(arg seed)"/>
+  <param if="$(eval codec != '')" name="/globalsync/codec" value="$(arg codec)"/>
+  <param if="$(eval auth != '')" name="/globalsync/auth" value="$(arg auth)"/>
+  <param name="/globalsync/keys" value="$(eval keys if keys == '' or keys.startswith('/') else env('PWD') + '/' + keys)"/>
+  <param name="/globalsync/output" value="$(arg bag_path)"/>
 
   <include file="$(find adaptive_autonomy)/launch/robots.launch">
     <arg name="n" value="$(arg agents)"/>
@@ -73,11 +78,6 @@
     <arg name="is_base" value="true"/>
     <arg name="layout" value="$(arg layout)"/>
   </include>
-
-  <!-- The live view (issue 15): an observer, not in config/nodes.yaml, so sim time never waits for it. -->
-  <node if="$(arg view)" pkg="adaptive_autonomy" type="visualizer" name="visualizer">
-    <rosparam command="load" file="$(find adaptive_autonomy)/config/visualizer.yaml"/>
-  </node>
 
   <!-- rosbag record -a, started once every node is ready so that it finds every topic at once
        (scripts/record_when_ready says why); the clock waits until it records them all. -->

@@ -12,8 +12,8 @@ uint64 dropped_bytes
 uint64 dropped_loss     # the random loss draw failed (min_dist..max_dist)
 uint64 dropped_range    # bit rate 0 when it would start: beyond max_dist or position unknown
 uint64 dropped_queue    # offered to a full queue (max_queue, drop-tail)
-uint64 dropped_fault    # a fault (swarm_main.faults): lost robot, blackout, or a fault's extra loss
-# issue 14: frames the receiver rejected on arrival (swarm_main.wire; 0 with codec ros, auth false)
+uint64 dropped_fault    # a fault (swarm_main.world.faults): lost robot, blackout, or a fault's extra loss
+# Wire format: frames the receiver rejected on arrival (swarm_main.channel.wire; 0 with codec ros, auth false)
 uint64 dropped_bad_tag          # authentication tag wrong: forged, altered, or no key
 uint64 dropped_unknown_sender   # sender index outside the roster
 uint64 dropped_replay           # sequence number not above the last accepted one

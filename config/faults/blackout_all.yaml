@@ -1,3 +1,3 @@
-# Issue 12 scenario 3: a 60 s blackout of every link from 150 s.
+# Fault scenario 3: a 60 s blackout of every link from 150 s.
 faults:
   - {blackout: all, from: 150, to: 210}

@@ -1,4 +1,4 @@
-# Every fault kind once (swarm_main.faults documents them).
+# Every fault kind once (swarm_main.world.faults documents them).
 faults:
   - {lose: robot2, at: 100}                           # from 100 s robot2 stops and its modem is dead
   - {lose: robot3, at: 120, until: 300}               # robot3 is lost from 120 s and comes back at 300 s

@@ -1,3 +1,3 @@
-# Issue 12 scenario 1: robot2 is lost at 100 s (it stops, its modem is dead, for good).
+# Fault scenario 1: robot2 is lost at 100 s (it stops, its modem is dead, for good).
 faults:
   - {lose: robot2, at: 100}

@@ -1,2 +1,2 @@
-# issue 13, option 2 alone (mode:=config/options/arbitration.yaml): bid-ordered arbitration.
+# Improved mode, option 2 alone (mode:=config/options/arbitration.yaml): bid-ordered arbitration.
 arbitration: bid

@@ -1,4 +1,4 @@
-# issue 13, option 5 (adaptive autonomy) on top of option 3, which it needs (self_claim): a robot
+# Improved mode, option 5 (adaptive autonomy) on top of option 3, which it needs (self_claim): a robot
 # that has not heard every other robot for 10 s claims no new task. Arbitration stays the thesis's.
 bid_rule: makespan
 award: self_claim

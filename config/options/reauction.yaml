@@ -1,4 +1,4 @@
-# issue 13: the mode:=improved preset (config/improved.yaml) with re-auction on (thesis B.2.6).
+# The mode:=improved preset (config/improved.yaml) with re-auction on (thesis B.2.6).
 arbitration: bid
 bid_rule: finish_time
 award: self_claim

@@ -1,4 +1,4 @@
-# issue 13, option 3 alone: release every task at once, makespan (insertion) bids, each robot
+# Improved mode, option 3 alone: release every task at once, makespan (insertion) bids, each robot
 # claims one task per round, rounds of 4 + 1 s, tasks sent at 2 Hz (arbitration stays the thesis's).
 bid_rule: makespan
 award: self_claim

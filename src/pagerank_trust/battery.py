@@ -1,4 +1,4 @@
-"""Battery level as a second source of trust rewards (thesis 9.2, 9.5: subjective trust; issue 13,
+"""Battery level as a second source of trust rewards (thesis 9.2, 9.5: subjective trust; improved mode,
 option 6; not in the thesis's implementation).
 
 Every agent knows the others' states (state synchronisation, 7.2), and a state carries the
@@ -9,12 +9,12 @@ a flat one nothing, so a robot whose battery runs low loses trust and with it Pa
 authority). BASE has no battery and gets no battery reward (it has base_trust). Rewards flow
 through the trust table like state rewards: they expire and count only while in contact.
 """
-import math
+from swarm_runtime import checks
 
 
 class BatteryRewards:
     def __init__(self, weight, base_id='BASE'):
-        if not (isinstance(weight, (int, float)) and math.isfinite(weight) and weight >= 0):
+        if not checks.is_finite(weight) or weight < 0:
             raise ValueError('weight must be finite and >= 0, got %r' % (weight,))
         self.weight = float(weight)
         self.base_id = base_id
@@ -22,7 +22,7 @@ class BatteryRewards:
 
     def on_state(self, agent, stamp, level):
         """A state of `agent` stamped `stamp` with battery `level` %; older states are ignored."""
-        if agent == self.base_id or not math.isfinite(float(level)):
+        if agent == self.base_id or not checks.is_finite(level):
             return
         old = self._levels.get(agent)
         if old is None or stamp > old[0]:

@@ -14,11 +14,10 @@ agent's share of the thesis's distributed iteration: each agent broadcasts its n
 scaled by its own PageRank (trusttimespagerank) and recomputes its own PageRank from what the others
 broadcast (mypagerank).
 """
-import math
-
 import numpy as np
 
-from swarm_main.params import check
+from swarm_runtime import checks
+from swarm_runtime.params import check
 
 
 def _check_d(d):
@@ -27,10 +26,9 @@ def _check_d(d):
 
 
 def _check_weight(owner, other, weight):
-    weight = float(weight)
-    if not math.isfinite(weight) or weight < 0.0:
+    if not checks.is_finite(weight) or weight < 0.0:
         raise ValueError("trust %r -> %r must be finite and >= 0, got %r" % (owner, other, weight))
-    return weight
+    return float(weight)
 
 
 def pagerank(trust, d=0.85, tol=1e-12, max_iter=10000):

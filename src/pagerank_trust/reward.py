@@ -18,7 +18,7 @@ so every reward lies in [0, 1]. K is the gap in value between case 2 and case 3.
 """
 import math
 
-from swarm_main.params import check
+from swarm_runtime.params import check
 
 
 def check_k(k):

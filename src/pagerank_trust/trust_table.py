@@ -7,7 +7,7 @@ timeout", default 5 s). The dummy agent BASE, the human operator, always receive
 amount so that the operator keeps some authority and an agent with no rewards still has a
 non-empty table (7.3.2). The table is normalised to sum 1 before PageRank.
 
-Option (issue 13, not the thesis): ``contact_fade`` > 0 makes trust continuous in time. While in
+Option (improved mode, not the thesis): ``contact_fade`` > 0 makes trust continuous in time. While in
 contact (last trust packet at most contact_timeout ago) an agent's trust is the thesis's; after
 that it is multiplied by 1 - (age - contact_timeout) / contact_fade, reaching 0 at age
 contact_timeout + contact_fade, instead of dropping to 0 at once (thesis 9.1's discontinuity).
@@ -18,7 +18,8 @@ Boundaries are inclusive: a reward of age exactly `reward_expiration`, and a con
 import collections
 import math
 
-from swarm_main.params import check
+from swarm_runtime import checks
+from swarm_runtime.params import check
 
 
 class TrustTable:
@@ -55,9 +56,9 @@ class TrustTable:
         value must be finite (ValueError otherwise). Negative values are accepted so that other
         trust sources can take trust away; an agent's total is floored at 0 in table().
         """
+        if not checks.is_finite(value):
+            raise ValueError("add_reward: value must be finite, got %r" % (value,))
         value = float(value)
-        if not math.isfinite(value):
-            raise ValueError("add_reward: value must be finite, got %r" % value)
         if agent == self.self_id:
             return
         self._rewards[agent].append((float(now), value))

@@ -4,34 +4,25 @@ Each check returns (ok, reason): reason is '' when ok, otherwise a short fixed s
 can count drops by (nodeutil.DropCounter) without echoing attacker-controlled text. The checks
 never raise on bad content.
 """
-import math
+from swarm_runtime import checks
 
-# Reasons, kept as constants so that nodes and tests agree on the spelling.
+# Reasons, kept as constants so that nodes and tests agree on the spelling. The number reasons
+# are swarm_runtime.checks's: a value or stamp must be a number there (not the string '1.5').
 EMPTY_SENDER = 'empty sender'
 UNKNOWN_SENDER = 'unknown sender'
 TOO_MANY = 'too many entries'
-EMPTY_ID = 'empty id'
+EMPTY_ID = checks.EMPTY_ID
 UNKNOWN_ID = 'unknown id'
 DUPLICATE_ID = 'duplicate id'
-NOT_A_NUMBER = 'value not a number'
-NON_FINITE = 'non-finite value'
-NEGATIVE = 'negative value'
+NOT_A_NUMBER = checks.NOT_A_NUMBER
+NON_FINITE = checks.NON_FINITE
+NEGATIVE = checks.NEGATIVE
 IN_FUTURE = 'stamp in the future'
-
-
-def _as_float(value):
-    # bool is an int subclass but never a meaningful value or stamp here.
-    if isinstance(value, bool):
-        return None
-    try:
-        return float(value)
-    except (TypeError, ValueError, OverflowError):
-        return None
 
 
 def _check_common(sender, pairs, known_agents, max_len):
     """Checks shared by both array kinds; returns a reason or ''."""
-    if not isinstance(sender, str) or not sender:
+    if not checks.is_agent_id(sender):
         return EMPTY_SENDER
     if known_agents is not None and sender not in known_agents:
         return UNKNOWN_SENDER
@@ -39,7 +30,7 @@ def _check_common(sender, pairs, known_agents, max_len):
         return TOO_MANY
     seen = set()
     for agent, _ in pairs:
-        if not isinstance(agent, str) or not agent:
+        if not checks.is_agent_id(agent):
             return EMPTY_ID
         if known_agents is not None and agent not in known_agents:
             return UNKNOWN_ID
@@ -51,12 +42,7 @@ def _check_common(sender, pairs, known_agents, max_len):
 
 def _number_reason(value):
     """'' for a finite number >= 0, else the reason it is not one."""
-    value = _as_float(value)
-    if value is None:
-        return NOT_A_NUMBER
-    if not math.isfinite(value):
-        return NON_FINITE
-    return NEGATIVE if value < 0.0 else ''
+    return checks.reason_of(checks.nonnegative, value)
 
 
 def validate_idvals(sender, pairs, known_agents=None, max_len=64):
@@ -90,6 +76,6 @@ def validate_stamps(sender, pairs, known_agents=None, max_len=64, now=None, max_
         reason = _number_reason(stamp)
         if reason:
             return False, reason
-        if now is not None and _as_float(stamp) > float(now) + max_future:
+        if now is not None and stamp > float(now) + max_future:
             return False, IN_FUTURE
     return True, ''

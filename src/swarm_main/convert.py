@@ -1,84 +1,11 @@
-"""ROS messages <-> the core's plain records, both ways: the one conversion module.
-
-Message -> record functions read attributes only (``stamp`` needs only a ``to_sec()``), so unit
-tests may pass simple stand-ins. They do not validate: a record still goes through the core's
-check (tasking.check_task_message via Tasking.on_task, status.check_status, auction.check_bid,
-state_sync.validate_state, pagerank_trust.validation). A field of the wrong shape raises
-ValueError, TypeError or AttributeError; nodes drop such a message and count it.
-
-Record -> message functions build the genpy classes of adaptive_autonomy.msg; times are float
-sim seconds in the core and ``genpy.Time`` in a message.
-"""
-import genpy
+"""State sync's and the vehicles' messages (StateRelay, IdStampArray, PointStamped, PoseStamped) <->
+plain records, both ways (see swarm_runtime.convert for the conventions)."""
 from geometry_msgs.msg import Point, PointStamped, PoseStamped
 
-from adaptive_autonomy.msg import (Bid as BidMsg, Conflict, IdStamp, IdStampArray, IdVal, IdValArray,
-                                   StateRelay, Task, TaskStatus)
+from adaptive_autonomy.msg import IdStamp, IdStampArray, StateRelay
 from swarm_main.state_sync import State
-from task_allocation.auction import Bid
-from task_allocation.mission import message_parent
-from task_allocation.status import StatusRecord
+from swarm_runtime.convert import point, stamp
 
-
-def stamp(seconds):
-    """float sim seconds -> genpy.Time."""
-    return genpy.Time.from_sec(seconds)
-
-
-def point(msg):
-    """geometry_msgs/Point -> (x, y, z)."""
-    return (msg.x, msg.y, msg.z)
-
-
-# -- task allocation ------------------------------------------------------------------------
-
-def task_args(msg):
-    """Task.msg -> the positional arguments of Tasking.on_task."""
-    p = msg.position
-    return (int(msg.id), int(msg.parent), [int(c) for c in msg.children], float(msg.weight),
-            bool(msg.metatask), (float(p.x), float(p.y), float(p.z)), msg.stamp.to_sec())
-
-
-def task_msg(sender, task, seconds):
-    """A mission.Task (as taskfeed releases it) -> Task.msg stamped ``seconds``."""
-    return Task(sender=sender, id=task.id, stamp=stamp(seconds), parent=message_parent(task),
-                children=list(task.children), metatask=task.metatask, weight=task.weight,
-                position=Point(*(task.position or (0.0, 0.0, 0.0))))
-
-
-def status_record(msg):
-    """TaskStatus.msg -> status.StatusRecord."""
-    return StatusRecord(int(msg.id), str(msg.status), str(msg.sender), str(msg.owner),
-                        float(msg.authority), float(msg.bid), msg.stamp.to_sec())
-
-
-def status_msg(record):
-    """status.StatusRecord -> TaskStatus.msg."""
-    return TaskStatus(sender=record.sender, id=record.task, stamp=stamp(record.stamp),
-                      status=record.status, owner=record.owner, authority=record.authority, bid=record.bid)
-
-
-def bid_record(msg):
-    """Bid.msg -> auction.Bid."""
-    return Bid(int(msg.id), str(msg.sender), float(msg.bid), int(msg.auction), msg.stamp.to_sec())
-
-
-def bid_msg(bid):
-    """auction.Bid -> Bid.msg."""
-    return BidMsg(sender=bid.bidder, id=bid.task, stamp=stamp(bid.stamp), auction=bid.round, bid=bid.value)
-
-
-def conflict_msg(c):
-    """An arbitration conflict record -> Conflict.msg (both decisions, with their stamps)."""
-    return Conflict(stamp=stamp(c.stamp), agent=c.agent, task=c.task,
-                    winner_owner=c.winner_owner, winner_decider=c.winner_decider,
-                    winner_authority=c.winner_authority, winner_bid=c.winner_bid,
-                    loser_owner=c.loser_owner, loser_decider=c.loser_decider,
-                    loser_authority=c.loser_authority, loser_bid=c.loser_bid,
-                    winner_stamp=stamp(c.winner_stamp), loser_stamp=stamp(c.loser_stamp))
-
-
-# -- state synchronisation ------------------------------------------------------------------
 
 def state_record(msg):
     """StateRelay.msg -> state_sync.State."""
@@ -102,20 +29,6 @@ def stamp_array(sender, seconds, stamps):
     return IdStampArray(sender=sender, stamp=stamp(seconds),
                         data=[IdStamp(id=a, stamp=stamp(t)) for a, t in sorted(stamps.items())])
 
-
-# -- trust and PageRank ---------------------------------------------------------------------
-
-def idval_pairs(msg):
-    """IdValArray.msg -> [(id, value)] in message order (duplicates kept, for validation)."""
-    return [(e.id, e.value) for e in msg.data]
-
-
-def idval_array(owner, values):
-    """{id: value} -> IdValArray.msg of ``owner``, sorted by id."""
-    return IdValArray(id=owner, data=[IdVal(id=a, value=v) for a, v in sorted(values.items())])
-
-
-# -- vehicles -------------------------------------------------------------------------------
 
 def point_stamped(position, seconds, frame='odom'):
     """(x, y, z) -> geometry_msgs/PointStamped."""

@@ -10,7 +10,7 @@ clamped to length `max_step` (direction kept), so one goal update never moves th
 """
 import numpy as np
 
-from swarm_main.params import check
+from swarm_runtime.params import check
 
 
 def formation_force(own_pos, neighbour_positions, d0, gain, max_range=None):

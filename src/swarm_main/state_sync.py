@@ -14,7 +14,8 @@ import math
 import numpy as np
 
 from pagerank_trust.reward import check_k, state_reward
-from swarm_main.params import check
+from swarm_runtime import checks
+from swarm_runtime.params import check
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,25 +51,22 @@ def validate_state(state, known_agents=None, now=None, max_future=60.0):
     negative stamp, a stamp more than `max_future` seconds after `now` (when given), and
     non-finite coordinates or battery.
     """
-    if not isinstance(state.id, str) or not state.id:
+    if not checks.is_agent_id(state.id):
         return False, 'empty id'
-    if not isinstance(state.sender, str) or not state.sender:
+    if not checks.is_agent_id(state.sender):
         return False, 'empty sender'
     if known_agents is not None:
         if state.id not in known_agents:
             return False, 'unknown id'
         if state.sender not in known_agents:
             return False, 'unknown sender'
-    if not math.isfinite(state.stamp) or state.stamp < 0.0:
+    if not checks.is_stamp(state.stamp, nonnegative=True):
         return False, 'bad stamp'
     if now is not None and state.stamp > float(now) + max_future:
         return False, 'stamp in the future'
-    if not all(math.isfinite(c) for c in state.pos + state.destination):
+    if not all(checks.is_finite(c) for c in state.pos + state.destination):
         return False, 'non-finite position'
-    try:
-        if not math.isfinite(float(state.battery)):
-            return False, 'non-finite battery'
-    except (TypeError, ValueError):
+    if not checks.is_finite(state.battery):
         return False, 'non-finite battery'
     return True, ''
 
@@ -83,7 +81,7 @@ class StateTable:
         this is forgotten (the neighbour has probably left range), so we stop relaying to it.
         None (default) keeps lists forever.
 
-    The neighbours' lists are kept as one matrix (issue 10): row = neighbour, column = agent,
+    The neighbours' lists are kept as one matrix: row = neighbour, column = agent,
     -inf = the neighbour lists no stamp for that agent, +inf = not counted (the neighbour's own
     entry, on which it is the authority, and rows of forgotten neighbours). Receiving a list
     rewrites one row, a state or a relay one entry, and the relay choice is one vectorised
@@ -190,7 +188,7 @@ class StateTable:
 
     def changed_states(self):
         """Known states sorted by id that changed since the previous call (all the first time):
-        for a large swarm's `states` (issue 10), whose readers keep the newest stamp per agent
+        for a large swarm's `states`, whose readers keep the newest stamp per agent
         anyway, so resending an unchanged state tells them nothing."""
         out = [self._states[a] for a in sorted(self._states)
                if self._published.get(a) != self._states[a].stamp]

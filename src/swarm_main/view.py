@@ -1,5 +1,5 @@
 """What the live view shows, as plain data (no ROS): the state the visualizer node keeps from
-recorded topics, and the markers it draws (issue 15).
+recorded topics, and the markers it draws.
 
 ``ViewState`` is filled from what a bag holds (every input has an ``on_*`` method taking plain
 values); ``markers(state)`` turns it into a list of plain marker dicts, which the visualizer
@@ -59,19 +59,6 @@ def rate_colour(bps, max_bps):
         return UNLIMITED
     f = min(1.0, bps / max_bps)
     return (1.0 - f, f, 0.0, 1.0)
-
-
-def mission_text(tree):
-    """A task tree (task_allocation.mission.TaskTree) as mission-file YAML, for the latched
-    mission topic: what the view needs to draw every task from t = 0."""
-    tasks = []
-    for t in tree.tasks.values():
-        entry = {'id': int(t.id), 'weight': float(t.weight), 'children': [int(c) for c in t.children]}
-        if t.position is not None:
-            entry['position'] = [float(v) for v in t.position]
-        tasks.append(entry)
-    return yaml.safe_dump({'name': str(tree.name), 'root': int(tree.root), 'tasks': tasks},
-                          default_flow_style=None)
 
 
 def _xyz(value):

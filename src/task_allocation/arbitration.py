@@ -18,7 +18,7 @@ adds what the authority node needs around it:
   ``released`` record from the decision's owner, not older than the decision, removes the
   decision. A decision older than the latest release of its task is stale and ignored; a newer
   one is accepted as the first decision of a new market round.
-* **Release of a lost owner's tasks (option, issue 12 ``recovery``).** With ``orphan_release``
+* **Release of a lost owner's tasks (option, faults ``recovery``).** With ``orphan_release``
   an agent may release a task of another owner that it believes lost (task_allocation.liveness):
   a ``released`` record whose sender is not the owner. It passes the authority check when it is
   not older than the decision and its sender decided that decision, or outranks the decision's

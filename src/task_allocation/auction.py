@@ -26,14 +26,14 @@ scipy.optimize.linear_sum_assignment and one where it does not.
 import math
 from dataclasses import dataclass
 
-# Reasons for dropping a received bid (fixed strings, see pagerank_trust.validation).
-EMPTY_BIDDER = 'empty bidder'
-BAD_TASK = 'task id not a uint32'
-BAD_VALUE = 'bid not finite'
-BAD_ROUND = 'round not a uint32'
-BAD_STAMP = 'stamp not finite'
+from swarm_runtime import checks
 
-_UINT32_MAX = 2 ** 32 - 1
+# Reasons for dropping a received bid (fixed strings, see swarm_runtime.checks).
+EMPTY_BIDDER = 'empty bidder'
+BAD_TASK = checks.BAD_TASK
+BAD_VALUE = checks.BAD_BID
+BAD_ROUND = 'round not a uint32'
+BAD_STAMP = checks.BAD_STAMP
 
 
 @dataclass(frozen=True)
@@ -46,21 +46,17 @@ class Bid:
     stamp: float
 
 
-def _is_uint32(value):
-    return isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= _UINT32_MAX
-
-
 def check_bid(bid):
     """(ok, reason) for a received Bid; reason is '' when ok."""
-    if not isinstance(bid.bidder, str) or not bid.bidder:
+    if not checks.is_agent_id(bid.bidder):
         return False, EMPTY_BIDDER
-    if not _is_uint32(bid.task):
+    if not checks.is_task_id(bid.task):
         return False, BAD_TASK
-    if not _is_uint32(bid.round):
+    if not checks.is_uint32(bid.round):
         return False, BAD_ROUND
-    if isinstance(bid.value, bool) or not isinstance(bid.value, (int, float)) or not math.isfinite(bid.value):
+    if not checks.is_finite(bid.value):
         return False, BAD_VALUE
-    if isinstance(bid.stamp, bool) or not isinstance(bid.stamp, (int, float)) or not math.isfinite(bid.stamp):
+    if not checks.is_stamp(bid.stamp):
         return False, BAD_STAMP
     return True, ''
 

@@ -14,22 +14,22 @@ the accepted TaskStatus records of the agent's own authority check):
   and got a bid in this round goes to its highest bid (``AuctionBook.winner``: ties go to the
   bidder whose name sorts first). Each winner becomes a suggestion for the authority check.
   Tasks that are assigned or completed as far as this agent knows are not decided again.
-  Option ``award='one_per_bidder'`` (issue 13, not the thesis): a round gives each bidder at
+  Option ``award='one_per_bidder'`` (improved mode, not the thesis): a round gives each bidder at
   most one new task, the best remaining bid first (``auction.sequential_auction``), so bids that
   assumed the same route are not all won at once; the other tasks wait for the next round.
-  Option ``award='self_claim'`` (issue 13, CBBA-like): an agent's auction claims at most one task
+  Option ``award='self_claim'`` (improved mode, CBBA-like): an agent's auction claims at most one task
   per round, and only for its own robot: the task with the robot's highest bid among those where
   that bid is the best this agent knows. BASE, which does not bid, claims nothing. Claims of two
   robots on one task meet in the authority check, whose total order (arbitration: bid) keeps the
   better bid; the loser bids again next round.
-  Option ``award='base_sequential'`` (issue 13): only BASE's auction decides, as one_per_bidder
+  Option ``award='base_sequential'``: only BASE's auction decides, as one_per_bidder
   (a sequential single-item auction at one auctioneer); the robots' auctions only relay bids
   and check re-auctions. One decider: no two decisions compete unless a task was released.
-* **Adaptive autonomy (option ``claim_contact`` > 0, issue 13, thesis 9.4).** With self_claim, a
+* **Adaptive autonomy (option ``claim_contact`` > 0, improved mode, thesis 9.4).** With self_claim, a
   robot that has not heard every other robot (a trust packet) within the last ``claim_contact`` s
   is on its own: it finishes the tasks it has but claims no new ones (``decide(round, now)``
   returns nothing), because a claim nobody can hear is how two robots end up doing one task.
-* **Seeding (option ``seed_plan`` > 0, issue 13 option 4, thesis 9.3).** BASE's auction, while
+* **Seeding (option ``seed_plan`` > 0, improved-mode option 4, thesis 9.3).** BASE's auction, while
   it holds a state of every robot at most ``seed_plan`` s old (everyone in contact), allocates
   every task on its market at each auction phase by a central sequential insertion on the robots'
   known positions (routing.seed_allocation, min-max), on top of what each robot already has as

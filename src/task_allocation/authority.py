@@ -36,7 +36,7 @@ and neither is a change of decider that keeps the owner (the agents agree).
 
 Completion is final: after `complete(task, by)` no suggestion changes the task's decision.
 
-Option ``rule='bid'`` (not the thesis; issue 13, config/mission.yaml ``arbitration: bid``): every
+Option ``rule='bid'`` (not the thesis; improved mode, config/mission.yaml ``arbitration: bid``): every
 table applies the same total order to competing decisions, ``order_key``: the higher bid first,
 then the higher authority (only where bids are equal), then the owner, the decider and the stamp
 (lower first), so two distinct decisions never tie. A suggestion replaces the standing decision
@@ -48,14 +48,15 @@ winner_bid is then never below its loser_bid.
 Suggestions are untrusted: `check_suggestion` gives (ok, reason) with fixed reasons, and
 `propose` raises ValueError(reason) for one that fails it.
 """
-import math
 from dataclasses import dataclass
+
+from swarm_runtime import checks
 
 EMPTY_OWNER = 'empty owner'
 EMPTY_DECIDER = 'empty decider'
-BAD_AUTHORITY = 'authority not finite and >= 0'
-BAD_BID = 'bid not finite'
-BAD_STAMP = 'stamp not finite'
+BAD_AUTHORITY = checks.BAD_AUTHORITY
+BAD_BID = checks.BAD_BID
+BAD_STAMP = checks.BAD_STAMP
 
 
 @dataclass(frozen=True)
@@ -85,10 +86,6 @@ class Conflict:
     loser_stamp: float
 
 
-def _finite(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
 RULES = ('authority', 'bid')
 EQUAL_AUTHORITY = ('bid', 'decider', 'keep')
 
@@ -100,15 +97,15 @@ def order_key(decision):
 
 def check_suggestion(owner, decider, authority, bid, stamp):
     """(ok, reason) for a suggestion's fields; reason is '' when ok."""
-    if not isinstance(owner, str) or not owner:
+    if not checks.is_agent_id(owner):
         return False, EMPTY_OWNER
-    if not isinstance(decider, str) or not decider:
+    if not checks.is_agent_id(decider):
         return False, EMPTY_DECIDER
-    if not _finite(authority) or authority < 0:
+    if not checks.is_finite(authority) or authority < 0:
         return False, BAD_AUTHORITY
-    if not _finite(bid):
+    if not checks.is_finite(bid):
         return False, BAD_BID
-    if not _finite(stamp):
+    if not checks.is_stamp(stamp):
         return False, BAD_STAMP
     return True, ''
 

@@ -18,16 +18,16 @@ answers the questions the bidding node asks:
   (``auction.ChallengeTracker``). The challenge is used up whether or not the bid is positive.
 * ``cost_to_sell(task, position)``: the CostToSell service, U(plan) - U(plan without the task).
 
-Option ``bid_rule='makespan'`` (issue 13, not the thesis; task_allocation.routing): the plan is
+Option ``bid_rule='makespan'`` (improved mode, not the thesis; task_allocation.routing): the plan is
 the robot's shortest-found route through its tasks, a bid is -(route length with the task
 inserted at its cheapest place), every such bid is placed (they are all negative), and
 CostToSell is -(route length of all its tasks).
-Option ``bid_rule='finish_time'`` (issue 13): the same route and insertion, but every bid and
+Option ``bid_rule='finish_time'``: the same route and insertion, but every bid and
 CostToSell is the negated sim time the robot would finish that route, ``-(now + length / speed)``
 (routing.finish_bid), so bids made at different times compare (a late claim of a robot that came
 nearer does not beat an earlier claim whose robot has been driving to the task since).
 
-Option ``claim_hold`` > 0 (issue 13): a task newly decided for this robot enters its execution
+Option ``claim_hold`` > 0: a task newly decided for this robot enters its execution
 plan only ``claim_hold`` s after the decision's stamp, so that a better competing claim still on
 its way over a slow link can take it before this robot drives there (fewer duplicate
 completions). Bids and CostToSell still count the task.

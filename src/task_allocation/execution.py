@@ -17,13 +17,15 @@ still name the task just completed: such a task is never driven to or reported a
 import math
 from collections import namedtuple
 
+from swarm_runtime import checks
+
 Step = namedtuple('Step', 'destination completed executing')
 IDLE = Step(None, None, False)
 
 
 class Executor:
     def __init__(self, tolerance):
-        if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance > 0):
+        if not checks.is_finite(tolerance) or tolerance <= 0:
             raise ValueError('tolerance must be a finite number > 0, got %r' % (tolerance,))
         self.tolerance = float(tolerance)
         self.done = set()

@@ -32,7 +32,7 @@ new meta-tasks are released at once, new simple tasks by the same per-round rule
 """
 from collections import deque
 
-from swarm_main.params import check
+from swarm_runtime.params import check
 
 
 class TaskFeed:

@@ -16,7 +16,7 @@ next send (``period`` replaces the mean for this gap only; the draw sequence is 
 import random
 import zlib
 
-from swarm_main.params import check
+from swarm_runtime.params import check
 
 
 class Jitter:

@@ -1,4 +1,4 @@
-"""Owner liveness (issue 12, option ``recovery``): when may an agent give a silent owner's tasks
+"""Owner liveness (faults, option ``recovery``): when may an agent give a silent owner's tasks
 back to the market? No ROS; times are sim seconds passed in.
 
 In the thesis a task stays with its owner until the owner completes or re-auctions it, so a lost

@@ -41,14 +41,15 @@ Effective value (Definition 1): a task's weight times the weight of every ancest
 including the root. ``chain_value`` computes it over any (possibly partial) set of tasks, so the
 ``Tasking`` view built from received messages uses the same definition.
 """
-import math
 import os
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
 import yaml
 
-UINT32_MAX = 2 ** 32 - 1
+from swarm_runtime import checks
+from swarm_runtime.checks import UINT32_MAX
+
 DEFAULT_AREA = ((-100.0, -100.0, -50.0), (100.0, 100.0, 0.0))
 
 _TASK_KEYS = {'id', 'weight', 'children', 'position', 'parent'}
@@ -202,15 +203,6 @@ def _check_area(area, where):
     return low, high
 
 
-def _is_id(value):
-    # bool is an int subclass; True is not a task id.
-    return isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= UINT32_MAX
-
-
-def _is_number(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
 def _entry_of(task):
     """A Task back in mission-file form (for re-validating a grown tree)."""
     entry = {'id': task.id, 'weight': task.weight, 'children': list(task.children)}
@@ -226,19 +218,19 @@ def _check_entry(entry, area, where):
     if 'id' not in entry:
         raise MissionError('%s: task entry without id: %r' % (where, entry))
     task_id = entry['id']
-    if not _is_id(task_id):
+    if not checks.is_task_id(task_id):
         raise MissionError('%s: task %r: id must be an integer in [0, %d]' % (where, task_id, UINT32_MAX))
     here = '%s: task %d' % (where, task_id)
     unknown = sorted(set(entry) - _TASK_KEYS, key=str)
     if unknown:
         raise MissionError('%s: unknown key %r' % (here, unknown[0]))
     weight = entry.get('weight')
-    if not _is_number(weight) or not math.isfinite(weight) or weight <= 0:
+    if not checks.is_finite(weight) or weight <= 0:
         raise MissionError('%s: weight must be a finite number > 0, got %r' % (here, weight))
     children = entry.get('children')
     if children is None:
         children = []
-    if not isinstance(children, list) or not all(_is_id(c) for c in children):
+    if not isinstance(children, list) or not all(checks.is_task_id(c) for c in children):
         raise MissionError('%s: children must be a list of task ids, got %r' % (here, children))
     if len(set(children)) != len(children):
         raise MissionError('%s: a child is listed twice in %r' % (here, children))
@@ -250,7 +242,7 @@ def _check_entry(entry, area, where):
     if position is None:
         raise MissionError('%s: a simple task (no children) needs a position [x, y, z]' % here)
     if (not isinstance(position, list) or len(position) != 3
-            or not all(_is_number(v) and math.isfinite(v) for v in position)):
+            or not all(checks.is_finite(v) for v in position)):
         raise MissionError('%s: position must be [x, y, z] with finite numbers, got %r' % (here, position))
     low, high = area
     if not all(lo <= v <= hi for v, lo, hi in zip(position, low, high)):
@@ -293,7 +285,7 @@ def _build(name, root, entries, area, where):
             raise MissionError('%s: task %d: duplicate id' % (where, task_id))
         checked[task_id] = (entry, weight, children, position)
 
-    if not _is_id(root) or root not in checked:
+    if not checks.is_task_id(root) or root not in checked:
         raise MissionError('%s: root %r is not one of the tasks' % (where, root))
     children_of = {task_id: c[2] for task_id, c in checked.items()}
     for task_id, children in children_of.items():
@@ -320,7 +312,7 @@ def _build(name, root, entries, area, where):
         if 'parent' not in entry:
             continue
         declared = entry['parent']
-        if declared is not None and (not _is_id(declared) or declared not in checked):
+        if declared is not None and (not checks.is_task_id(declared) or declared not in checked):
             raise MissionError('%s: task %d: unknown parent %r' % (where, task_id, declared))
         if declared != parent_of.get(task_id):
             actual = parent_of.get(task_id)
@@ -340,3 +332,16 @@ def _build(name, root, entries, area, where):
                            bool(children), position)
              for task_id, (_, weight, children, position) in checked.items()}
     return TaskTree(name, root, tasks, area)
+
+
+def mission_text(tree):
+    """A task tree (TaskTree) as mission-file YAML, for the latched
+    mission topic: what the view needs to draw every task from t = 0."""
+    tasks = []
+    for t in tree.tasks.values():
+        entry = {'id': int(t.id), 'weight': float(t.weight), 'children': [int(c) for c in t.children]}
+        if t.position is not None:
+            entry['position'] = [float(v) for v in t.position]
+        tasks.append(entry)
+    return yaml.safe_dump({'name': str(tree.name), 'root': int(tree.root), 'tasks': tasks},
+                          default_flow_style=None)

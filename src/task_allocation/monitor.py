@@ -14,7 +14,7 @@ is credited in the per-robot counts (so those counts may sum to more than `done`
 The operator may add a branch while the mission runs (7.6): `add_branch` grows the tree, so the
 total grows and a verified mission stops being verified until the new tasks are reported too.
 
-Lost work (issue 12): the scenario's observer may pass in, with `note_done(task, robot)`, what a
+Lost work: the scenario's observer may pass in, with `note_done(task, robot)`, what a
 robot that a fault made lost really completed (its own execution's report, not over the channel).
 `lost_work()` lists the tasks such a robot completed whose report from it never reached BASE;
 `summary` names them on a line of their own. Nothing here depends on it otherwise.

@@ -1,4 +1,4 @@
-"""Route planning and insertion bids for a min-makespan swarm (issue 13, option 3; not the thesis).
+"""Route planning and insertion bids for a min-makespan swarm (improved mode, option 3; not the thesis).
 
 The thesis orders a robot's tasks greedily by value / distance (7.6.1) and bids the change in
 plan utility (7.5); its conclusions (9.3) call for planning that minimises the team's makespan.
@@ -25,7 +25,7 @@ the robot is when it bids, so lengths of bids made at different times do not com
 that bids late, nearer, looks better than one that claimed long ago and has been driving since);
 finish times do, whenever the bids were made.
 
-Seeding (``seed_allocation``, issue 13 option 4, 9.3): BASE's pre-assignment while it hears every
+Seeding (``seed_allocation``, improved-mode option 4, 9.3): BASE's pre-assignment while it hears every
 robot, a sequential single-item auction with a min-max objective run centrally on the robots'
 known positions: each step gives the open task whose cheapest insertion makes some robot's route
 shortest to that robot, until no task is open.

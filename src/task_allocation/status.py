@@ -18,23 +18,22 @@ One record says something about one task. Fields are those of TaskStatus.msg:
 convention of ``pagerank_trust.validation``. ``apply_to_tasking`` turns a record that the
 authority check has accepted into the market state of a ``tasking.Tasking``.
 """
-import math
 from dataclasses import dataclass
+
+from swarm_runtime import checks
 
 ASSIGNED = 'assigned'
 COMPLETED = 'completed'
 RELEASED = 'released'
 STATUSES = (ASSIGNED, COMPLETED, RELEASED)
 
-UINT32_MAX = 2 ** 32 - 1
-
 BAD_STATUS = 'unknown status'
-BAD_TASK = 'task id not a uint32'
+BAD_TASK = checks.BAD_TASK
 BAD_SENDER = 'unknown sender'
 BAD_OWNER = 'unknown owner'
-BAD_AUTHORITY = 'authority not finite and >= 0'
-BAD_BID = 'bid not finite'
-BAD_STAMP = 'stamp not finite'
+BAD_AUTHORITY = checks.BAD_AUTHORITY
+BAD_BID = checks.BAD_BID
+BAD_STAMP = checks.BAD_STAMP
 RELEASE_NOT_BY_OWNER = 'release not sent by its owner'
 
 
@@ -50,31 +49,26 @@ class StatusRecord:
     stamp: float
 
 
-def _finite(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
 def check_status(record, known_agents, orphan_release=False):
     """(ok, reason) for a received StatusRecord; reason is '' when ok.
 
     ``known_agents``: the agent names of the scenario; sender and owner must be among them.
-    ``orphan_release`` (issue 12 recovery): a release may come from another agent than the owner
+    ``orphan_release`` (recovery): a release may come from another agent than the owner
     (the release of a lost owner's task, arbitration.Arbiter).
     """
     if record.status not in STATUSES:
         return False, BAD_STATUS
-    if (not isinstance(record.task, int) or isinstance(record.task, bool)
-            or not 0 <= record.task <= UINT32_MAX):
+    if not checks.is_task_id(record.task):
         return False, BAD_TASK
     if record.sender not in known_agents:
         return False, BAD_SENDER
     if record.owner not in known_agents:
         return False, BAD_OWNER
-    if not _finite(record.authority) or record.authority < 0.0:
+    if not checks.is_finite(record.authority) or record.authority < 0.0:
         return False, BAD_AUTHORITY
-    if not _finite(record.bid):
+    if not checks.is_finite(record.bid):
         return False, BAD_BID
-    if not _finite(record.stamp):
+    if not checks.is_stamp(record.stamp):
         return False, BAD_STAMP
     if record.status == RELEASED and record.sender != record.owner and not orphan_release:
         return False, RELEASE_NOT_BY_OWNER

@@ -25,31 +25,22 @@ real deployment over an acoustic channel would have to replace (for example with
 local clocks running the same schedule). `BiddingClock` is that schedule, ROS-free: a round is a
 bidding phase of `bid_period` seconds followed by an auction phase of `auction_period` seconds.
 """
-import math
-
-from swarm_main.params import check
-from task_allocation.mission import Task, UINT32_MAX, chain_value
+from swarm_runtime import checks
+from swarm_runtime.params import check
+from task_allocation.mission import Task, chain_value
 
 # Reasons for dropping a Task message (fixed strings; see the module docstring).
-BAD_ID = 'task id not a uint32'
+BAD_ID = checks.BAD_TASK
 BAD_PARENT = 'parent not a uint32'
 BAD_CHILDREN = 'children not a list of uint32 ids'
 BAD_WEIGHT = 'weight not finite and > 0'
 SIMPLE_WITH_CHILDREN = 'simple task with children'
 BAD_POSITION = 'position not 3 finite numbers'
-BAD_STAMP = 'stamp not finite'
+BAD_STAMP = checks.BAD_STAMP
 
 BIDDING = 'bidding'
 AUCTION = 'auction'
 PHASES = (BIDDING, AUCTION)
-
-
-def _is_id(value):
-    return isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= UINT32_MAX
-
-
-def _is_finite(value):
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def check_task_message(task_id, parent, children, weight, metatask, position, stamp):
@@ -57,21 +48,21 @@ def check_task_message(task_id, parent, children, weight, metatask, position, st
 
     A meta-task's position is not looked at (Task.msg carries one, unused).
     """
-    if not _is_id(task_id):
+    if not checks.is_task_id(task_id):
         return False, BAD_ID
-    if not _is_id(parent):
+    if not checks.is_task_id(parent):
         return False, BAD_PARENT
-    if not isinstance(children, (list, tuple)) or not all(_is_id(c) for c in children):
+    if not isinstance(children, (list, tuple)) or not all(checks.is_task_id(c) for c in children):
         return False, BAD_CHILDREN
-    if not _is_finite(weight) or weight <= 0:
+    if not checks.is_finite(weight) or weight <= 0:
         return False, BAD_WEIGHT
     if not metatask:
         if children:
             return False, SIMPLE_WITH_CHILDREN
         if (not isinstance(position, (list, tuple)) or len(position) != 3
-                or not all(_is_finite(v) for v in position)):
+                or not all(checks.is_finite(v) for v in position)):
             return False, BAD_POSITION
-    if not _is_finite(stamp):
+    if not checks.is_stamp(stamp):
         return False, BAD_STAMP
     return True, ''
 
@@ -181,7 +172,7 @@ def parse_bidding_state(text):
 
 def format_bidding_state(phase, round_number):
     """(phase, round) -> the /Biddingstate string."""
-    if phase not in PHASES or not _is_id(round_number):
+    if phase not in PHASES or not checks.is_uint32(round_number):
         raise ValueError('bad bidding state %r %r' % (phase, round_number))
     return '%s %d' % (phase, round_number)
 

@@ -1,4 +1,4 @@
-"""layout:=agent (issue 10) against the batch runner, as test_batch_parity does for the node
+"""layout:=agent (a process per agent) against the batch runner, as test_batch_parity does for the node
 layout: the small mission on Test 1, live with one process per agent (speed 5, niced) and in
 batch. Both are verified with the same tasks, each agent's PageRank agrees within
 test_batch_parity's tolerance, and the live bag has the batch bag's topics with the same types
@@ -7,7 +7,7 @@ import os
 
 import rosbag
 
-from test_batch_parity import REPO, assert_pageranks_agree, completed, run
+from integration.test_batch_parity import REPO, assert_pageranks_agree, completed, run
 
 
 def topics(bag):

@@ -1,4 +1,4 @@
-"""Bad scenario arguments stop scripts/run_scenario (and `make run`'s path) before any master or
+"""Bad scenario arguments stop run_scenario (and `make run`'s path) before any master or
 node starts: exit status 2, exactly one line on stderr naming the argument as typed, nothing on
 stdout (the first thing a started run prints is its master URI), back in well under 5 s wall.
 `--help` lists the arguments and starts nothing. One test per kind of bad argument."""
@@ -94,7 +94,7 @@ def test_help_lists_arguments_and_starts_nothing(tmp_path, flag):
 
 def test_experiment_refuses_unknown_test_without_running_or_analysing(tmp_path):
     out = tmp_path / 'out'
-    proc, wall = run(['bash', EXPERIMENT, 'test9', str(out), 'agents:=3'], tmp_path)
+    proc, wall = run([EXPERIMENT, 'test9', str(out), 'agents:=3'], tmp_path)
     assert_refused(proc, wall, 'channel:=test9', 'experiment: ', 'valid: test1')
     assert not out.exists()   # no run.log, no bag, no report
 
@@ -118,15 +118,39 @@ def test_make_run_refuses_bad_agents(tmp_path):
     assert wall < 5.0
 
 
+@pytest.mark.parametrize('var, expected', [
+    ('FAULTS=no/such/faults.yaml', 'FAULTS=no/such/faults.yaml: file not found'),
+    ('RECOVERY=yes', 'RECOVERY=yes: unknown value; valid: true, false'),
+])
+def test_make_run_refuses_a_bad_fault_variable_before_setup(tmp_path, var, expected):
+    proc, wall = run(['make', '-s', '-C', REPO, 'run', var, 'OUT=%s' % (tmp_path / 'out')], tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert expected in proc.stderr and 'experiment:' not in proc.stdout + proc.stderr
+    assert wall < 5.0
+
+
+@pytest.mark.parametrize('program', ['run_scenario', 'experiment', 'faults_table', 'improved_table',
+                                     'record_when_ready', 'replay_play'])
+def test_every_program_is_a_shim_with_help(program):
+    """scripts/<name> is at most 10 lines over swarm_runtime.programs.<name>, whose main(argv)
+    returns the status; --help prints the usage and exits 0, starting nothing."""
+    import importlib
+    path = os.path.join(REPO, 'scripts', program)
+    with open(path) as f:
+        text = f.read()
+    assert len(text.splitlines()) <= 10 and 'swarm_runtime.programs.%s import main' % program in text
+    proc, wall = run([path, '--help'], REPO)
+    assert proc.returncode == 0 and proc.stdout.strip() and proc.stderr == '', proc.stderr
+    assert 'usage' in proc.stdout.lower() and 'ROS_MASTER_URI' not in proc.stdout
+    module = importlib.import_module('swarm_runtime.programs.%s' % program)
+    assert callable(module.main)
+
+
 # -- the console filter of run_scenario, fed lines as the nodes write them (no ROS needed)
 
 def load_runner():
-    import importlib.machinery
-    import importlib.util
-    loader = importlib.machinery.SourceFileLoader('run_scenario_under_test', RUNNER)
-    module = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
-    loader.exec_module(module)
-    return module
+    from swarm_runtime.programs import run_scenario
+    return run_scenario
 
 
 def console_with(module, outcome):
@@ -205,7 +229,9 @@ def test_console_shows_a_start_up_error_once_and_a_crash_as_its_exception():
 @pytest.mark.parametrize('first, status, closing', [
     (('BASE/monitor-45', 0), 0, 'status 0, MISSION VERIFIED'),
     (('BASE/monitor-45', 1), 1, 'status 1, MISSION NOT VERIFIED'),
-    (('clock-2', 0), 0, 'status 0, the clock reached duration'),
+    (('clock-2', 0), 0, 'status 0, the clock reached duration, MISSION VERIFIED'),
+    (('clock-2', 1), 1, 'status 1, the clock reached duration, MISSION NOT VERIFIED'),
+    (('clock-2', 3), 3, 'status 3, node /clock died (exit code 3)'),
     (('globalsync-3', 2), 2, 'status 2, node /globalsync stopped on a bad parameter or mission file'),
     (('robot1/trust-9', -9), 3, 'status 3, node /robot1/trust died (killed by signal 9)'),
     (('robot1/trust-9', 0), 3, 'status 3, node /robot1/trust died (exit code 0)'),
@@ -230,6 +256,10 @@ def test_interrupted_run_has_status_130():
     outcome = module.Outcome()
     outcome.interrupted = True
     assert outcome.status() == 130
+
+
+def test_a_launch_that_ends_without_any_node_ending_it_is_not_verified():
+    assert load_runner().Outcome().status() == 1
 
 
 def test_a_bad_fault_entry_is_one_line_before_anything_starts(tmp_path):

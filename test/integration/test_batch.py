@@ -4,7 +4,6 @@ statuses, and `make run RUNTIME=batch`'s path (scripts/experiment). Needs the bu
 import json
 import os
 import subprocess
-import sys
 
 import networkx
 import pytest
@@ -14,7 +13,6 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 BATCH = os.path.join(REPO, 'nodes', 'batch')
 SMALL = os.path.join(REPO, 'config', 'missions', 'small.yaml')
 AGENTS = ['BASE', 'robot1', 'robot2', 'robot3']
-sys.path.insert(0, REPO)   # analysis/
 
 
 def batch(args, hash_seed=None, timeout=600):
@@ -43,7 +41,7 @@ def test_one_seed_gives_one_bag_and_another_seed_another(tmp_path):
     for name, seed, hash_seed in (('a', 0, 1), ('b', 0, 2), ('c', 1, 1)):
         bags[name] = str(tmp_path / ('%s.bag' % name))
         proc = batch(args + ['seed:=%d' % seed, 'bag:=%s' % bags[name]], hash_seed=hash_seed)
-        assert proc.returncode == 0, proc.stderr[-3000:]
+        assert proc.returncode == 1, proc.stderr[-3000:]   # duration reached, not verified
     a, b, c = (messages(bags[k]) for k in 'abc')
     assert len(a) > 10000
     assert a == b
@@ -78,7 +76,7 @@ def test_pagerank_on_test1_is_the_centralised_one_in_the_last_30_s(tmp_path):
     of networkx's PageRank of the latest trust table of every agent."""
     bag = str(tmp_path / 'run.bag')
     proc = batch(['channel:=test1', 'agents:=3', 'duration:=120', 'bag:=%s' % bag])
-    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert proc.returncode == 1, proc.stderr[-3000:]   # duration reached, not verified
     topics = ['/%s/TrustTable' % a for a in AGENTS] + ['/%s/MyPagerank' % a for a in AGENTS]
     tables, samples = {}, 0
     for topic, msg, t in read(bag, topics):
@@ -129,7 +127,7 @@ def test_experiment_with_runtime_batch_writes_the_report(tmp_path):
     """`make run RUNTIME=batch`'s path: scripts/experiment with RUNTIME=batch."""
     out = tmp_path / 'run'
     env = dict(os.environ, RUNTIME='batch')
-    proc = subprocess.run(['bash', os.path.join(REPO, 'scripts', 'experiment'), 'test1', str(out), 'agents:=2',
+    proc = subprocess.run([os.path.join(REPO, 'scripts', 'experiment'), 'test1', str(out), 'agents:=2',
                            'mission:=%s' % SMALL, 'time_limit:=600'], stdout=subprocess.PIPE,
                           stderr=subprocess.STDOUT, universal_newlines=True, timeout=600, env=env)
     assert proc.returncode == 0, proc.stdout[-3000:]

@@ -9,7 +9,6 @@ A runtime that lost trust traffic would sit near the floor (1-d)/N = 0.0375, far
 Needs the built workspace; about a minute of wall time."""
 import os
 import subprocess
-import sys
 
 import rosbag
 
@@ -17,7 +16,6 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 SMALL = os.path.join(REPO, 'config', 'missions', 'small.yaml')
 ARGS = ['channel:=test1', 'agents:=3', 'seed:=0', 'mission:=%s' % SMALL, 'time_limit:=600', 'duration:=0']
 PAGERANK_TOL = 0.15
-sys.path.insert(0, REPO)   # analysis/
 
 
 def run(command, bag, timeout):

@@ -4,12 +4,10 @@ none is lost, while links in the 7-20 m band congest."""
 import json
 import os
 import subprocess
-import sys
 
 import pytest
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
-sys.path.insert(0, REPO)
 
 
 def _env():

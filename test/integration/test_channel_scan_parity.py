@@ -1,21 +1,16 @@
 """Whole batch runs with the event-driven channel and with the old scan of every link
-(test/unit/test_channel_event_driven.py's ScanChannel) record the same bag, message for message
-(issue 10). Test 2 has the unlimited zone below min_dist (transmissions cut short); Test 4 with
+(test/unit/swarm_main/test_channel_model_events.py's ScanChannel) record the same bag, message for
+message. Test 2 has the unlimited zone below min_dist (transmissions cut short); Test 4 with
 12 AUVs also has the large-swarm /channel/stats form. Needs the built workspace (messages)."""
 import os
-import sys
 
 import pytest
 import rosbag
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(HERE, '..', 'unit'))
-sys.path.insert(0, os.path.join(HERE, '..', '..', 'src'))
-
-from swarm_main.batch.cli import scenario_values  # noqa: E402
-from swarm_main.batch.runner import BatchRun  # noqa: E402
-from swarm_main.nodes import globalsync  # noqa: E402
-from test_channel_event_driven import ScanChannel  # noqa: E402
+from swarm_main.nodes import globalsync
+from swarm_runtime.batch.cli import scenario_values
+from swarm_runtime.batch.runner import BatchRun
+from unit.swarm_main.test_channel_model_events import ScanChannel   # test/ is on the path (__init__.py)
 
 
 def messages(path):
@@ -25,7 +20,7 @@ def messages(path):
 
 def record(argv, bag):
     run = BatchRun(scenario_values(argv + ['bag:=%s' % bag]), bag=bag, screen=open(os.devnull, 'w'))
-    assert run.run() == 0
+    assert run.run() == 1   # duration reached, not verified
     return messages(bag)
 
 

@@ -11,7 +11,7 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 def test_small_mission_report(tmp_path):
     out = tmp_path / 'run'
     mission = os.path.join(REPO, 'config', 'missions', 'small.yaml')
-    proc = subprocess.run(['bash', os.path.join(REPO, 'scripts', 'experiment'), 'test1', str(out),
+    proc = subprocess.run([os.path.join(REPO, 'scripts', 'experiment'), 'test1', str(out),
                            'agents:=2', 'speed:=5', 'mission:=%s' % mission, 'time_limit:=900'],
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True,
                           timeout=900)
@@ -31,7 +31,7 @@ def test_small_mission_report(tmp_path):
     assert 'MISSION VERIFIED' in report
     assert metrics['config']['channel'] == 'test1'
     assert sum(len(v) for v in metrics['mission']['task_ids_per_robot'].values()) >= 4
-    # The recorder was subscribed to every topic before sim time started (swarm_main.ros_runtime
+    # The recorder was subscribed to every topic before sim time started (swarm_runtime.ros_runtime
     # wait_for_nodes, scripts/record_when_ready): the first releases and states are in the bag.
     import rosbag
     with rosbag.Bag(str(out / 'run.bag')) as bag:

@@ -1,4 +1,4 @@
-"""Faults and recovery through the batch runner (issue 12): a robot lost early holds a task of the
+"""Faults and recovery through the batch runner (owner liveness): a robot lost early holds a task of the
 small mission, so the faithful swarm never verifies it and the swarm with recovery does; a bad
 fault file ends the run at start-up with one line and status 2. Needs the built workspace."""
 import os

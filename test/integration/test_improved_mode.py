@@ -1,4 +1,4 @@
-"""`mode:=improved` (issue 13's preset) on Test 1 through the batch runner: the small mission
+"""`mode:=improved` (the improved mode's preset) on Test 1 through the batch runner: the small mission
 reaches the verdict, and the thesis 8.4 counting finds no wrong winner. Needs the built workspace."""
 import json
 import os

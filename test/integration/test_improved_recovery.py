@@ -1,4 +1,4 @@
-"""`mode:=improved` with issue 12's owner liveness (`recovery:=true`), through the batch runner on
+"""`mode:=improved` with owner liveness (`recovery:=true`), through the batch runner on
 Test 1 and the small mission: robot1 is lost at 15 s holding a task of BASE's seed. The preset
 turns re-auction off, so without recovery nothing frees that task and the mission is not verified;
 with recovery the authority check releases it after owner_timeout, BASE (no longer in contact

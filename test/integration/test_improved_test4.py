@@ -1,4 +1,4 @@
-"""`mode:=improved` on Test 4 through the batch runner (issue 13): BASE's seeds must reach the robots
+"""`mode:=improved` on Test 4 through the batch runner: BASE's seeds must reach the robots
 before they claim. Seed 6 with the preset's seed wait and TaskStatus re-send rate set back to the
 values of the previous preset (30 s, 0.5 Hz): the seeds arrive after the robots' own claims and
 4 tasks end with a wrong winner (thesis 8.4 counting); with the preset (120 s, 2 Hz): none, and no

@@ -1,5 +1,5 @@
 """RViz under Xvfb (Mesa software rendering) draws the view: a screenshot of config/
-adaptive_autonomy.rviz showing the markers of a hand-built state is not empty (issue 15).
+adaptive_autonomy.rviz showing the markers of a hand-built state is not empty (the live view).
 
 Skipped, saying why, where no display can be made (no Xvfb or rviz installed, or Xvfb does not
 start). The picture is Xvfb's own framebuffer (``-fbdir``: an XWD file), so no screenshot tool
@@ -17,17 +17,16 @@ import time
 import pytest
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
-sys.path.insert(0, os.path.join(REPO, 'test', 'unit'))
 WIDTH, HEIGHT = 1100, 800
 TOOLBAR, STATUS_BAR = 70, 40     # px of RViz's window above and below the 3D view
 MIN_PIXELS = 50                  # per marker colour: a task 1.2 m wide at 10 px/m is ~110 px
 
-# Publishes the markers of test_view.hand_built() (the unit test's state) twice a second.
+# Publishes the markers of hand_built() (the unit test's state, test/unit/swarm_main/test_view.py)
+# twice a second; test/ is on its PYTHONPATH.
 PUBLISHER = r'''
-import sys, time
-sys.path.insert(0, %(unit)r)
+import time
 import rospy
-from test_view import hand_built
+from unit.swarm_main.test_view import hand_built
 from swarm_main.nodes.visualizer import TOPIC, marker_array
 from swarm_main.view import markers
 from visualization_msgs.msg import MarkerArray
@@ -157,8 +156,9 @@ def test_rviz_draws_the_markers_under_xvfb(tmp_path):
                 pytest.skip('no display can be made: Xvfb :%d did not start (see %s)' % (display, log.name))
             time.sleep(0.2)
         master = procs.start(['rosmaster', '--core', '-p', str(port)], env, log)
-        publisher = procs.start([sys.executable, '-c', PUBLISHER % {'unit': os.path.join(REPO, 'test', 'unit')}],
-                                env, log)
+        test_dir = os.path.join(REPO, 'test')
+        publisher = procs.start([sys.executable, '-c', PUBLISHER], dict(env, PYTHONPATH=os.pathsep.join(
+            [test_dir] + [p for p in env.get('PYTHONPATH', '').split(os.pathsep) if p])), log)
         # The saved config without its Displays panel, so that the 3D view fills the window
         # and no blue or green of the user interface counts as a marker.
         with open(os.path.join(REPO, 'config', 'adaptive_autonomy.rviz')) as f:

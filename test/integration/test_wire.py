@@ -1,4 +1,4 @@
-"""Issue 14 through the batch runner: Test 2 with the compact codec and authenticated frames
+"""The wire format through the batch runner: Test 2 with the compact codec and authenticated frames
 still verifies the (small) mission, and the intruder of config/faults/intruder.yaml gets none of
 its frames accepted with auth on. Needs the built workspace; each run takes well under a minute."""
 import os

@@ -13,8 +13,8 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
 from adaptive_autonomy.msg import FaultEvent, TaskStatus
-from swarm_main.agents import agent_names
-from swarm_main.ros_runtime import Wiring
+from swarm_runtime.roster import agent_names
+from swarm_runtime.ros_runtime import Wiring
 
 
 class FaultRecoveryTest(unittest.TestCase):

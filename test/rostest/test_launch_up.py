@@ -10,7 +10,7 @@ import rospy
 import rostest
 from nav_msgs.msg import Odometry
 
-from swarm_main.agents import agent_names
+from swarm_runtime.roster import agent_names
 
 
 class LaunchUpTest(unittest.TestCase):

@@ -10,8 +10,8 @@ import rospy
 import rostest
 from std_msgs.msg import Float32, String
 
-from swarm_main.agents import agent_names
-from swarm_main.ros_runtime import Wiring
+from swarm_runtime.roster import agent_names
+from swarm_runtime.ros_runtime import Wiring
 
 
 class LaunchUpAgentTest(unittest.TestCase):

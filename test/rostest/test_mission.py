@@ -15,9 +15,9 @@ import rostest
 from std_msgs.msg import String
 
 from adaptive_autonomy.msg import Conflict, TaskStatus
-from swarm_main.agents import agent_names
+from swarm_runtime.roster import agent_names
 from task_allocation.mission import load_mission
-from swarm_main.ros_runtime import Wiring
+from swarm_runtime.ros_runtime import Wiring
 
 
 class MissionTest(unittest.TestCase):
@@ -66,7 +66,7 @@ class MissionTest(unittest.TestCase):
                 verdict['text'], verdict['sim'] = msg.data, rospy.get_time()
                 done.set()
 
-        # Subscriptions that are sure to connect (swarm_main.ros_runtime.Wiring: rospy may miss one when
+        # Subscriptions that are sure to connect (swarm_runtime.ros_runtime.Wiring: rospy may miss one when
         # some 45 processes start at once).
         wiring = Wiring()
         for a in [base] + robots:

@@ -28,7 +28,7 @@ from std_msgs.msg import Float32
 
 from adaptive_autonomy.msg import IdValArray
 from pagerank_trust.pagerank import pagerank
-from swarm_main.agents import agent_names
+from swarm_runtime.roster import agent_names
 
 SETTLE, END, WINDOW, LAG = 60.0, 150.0, 5.0, 4.0
 AVG_TOL, SAMPLE_TOL = 0.035, 0.05

@@ -12,7 +12,7 @@ import rostest
 from std_msgs.msg import Float32
 
 from adaptive_autonomy.msg import IdStamp, IdStampArray, IdVal, IdValArray
-from swarm_main.agents import agent_names
+from swarm_runtime.roster import agent_names
 
 END, GAP = 120.0, 10.0
 INJECT_FROM, INJECT_TO = 20.0, 80.0

@@ -11,7 +11,7 @@ import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from visualization_msgs.msg import Marker, MarkerArray
 
-from swarm_main.agents import agent_names
+from swarm_runtime.roster import agent_names
 
 
 class ViewUpTest(unittest.TestCase):

@@ -1,27 +1,22 @@
 """Build a node class on a FakeContext with the parameters the launch would give it."""
 import os
 
-from swarm_main.fake_runtime import FakeContext, config
-from swarm_main.node_registry import node_class
+from swarm_runtime.fake_runtime import FakeContext, config
+from swarm_runtime import node_table
+from swarm_runtime.node_table import build
 
 REPO = os.path.join(os.path.dirname(__file__), '..', '..')
 SMALL = os.path.abspath(os.path.join(REPO, 'config', 'missions', 'small.yaml'))
 
-# config files loaded into each node's private namespace (launch/*.launch)
-LAUNCH_CONFIG = {
-    'globalsync': ['channel.yaml', 'channels/test1.yaml'], 'vehicle_simulator': ['simulator.yaml'],
-    'clock': ['clock.yaml'], 'localstatemessage': ['state_sync.yaml'],
-    'statemessagemanagement': ['state_sync.yaml'], 'trust': ['trust.yaml'], 'mypagerank': ['trust.yaml'],
-    'trusttimespagerank': [], 'movetogoal': [], 'biddingstate': ['mission.yaml'],
-    'taskfeed': ['mission.yaml'], 'bidding': ['mission.yaml'], 'auction': ['mission.yaml'],
-    'authority': ['mission.yaml'], 'execution': ['mission.yaml'], 'swarmfollow': ['mission.yaml'],
-    'monitor': ['mission.yaml'], 'visualizer': ['visualizer.yaml'],
-}
-GLOBAL_NODES = ('globalsync', 'vehicle_simulator', 'clock', 'biddingstate')
+# The config files the launch loads into each node's private namespace (the node table's), plus
+# the channel file, a launch argument (channel:=): these tests run on Test 1's.
+LAUNCH_CONFIG = {name: node_table.config_files(name) for name in node_table.NODES}
+LAUNCH_CONFIG['globalsync'] = LAUNCH_CONFIG['globalsync'] + ['channels/test1.yaml']
+GLOBAL_NODES = tuple(name for name, entry in node_table.NODES.items() if entry.runs == 'global')
 
 
 def scenario_params(robots=3):
-    params = {'/robot_count': robots, '/scenario/seed': 0, '/scenario/nodes': config('nodes.yaml'),
+    params = {'/robot_count': robots, '/scenario/seed': 0, '/scenario/nodes': node_table.nodes_param(),
               '/scenario/mission': SMALL, '/scenario/time_limit': 0.0}
     params.update({'/' + k: v for k, v in config('scenario.yaml').items()})
     return params
@@ -40,4 +35,4 @@ def make(node, agent='robot1', private=None, params=None, robots=3, loopback=Fal
     ctx.set_params(params or {}, private=False)
     for key in drop:
         del ctx.params[ctx.resolve('~' + key)]
-    return ctx, node_class(node)(ctx)
+    return ctx, build(node, ctx)

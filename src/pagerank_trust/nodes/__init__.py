@@ -1,1 +1,1 @@
-"""Node classes (one per node executable, see swarm_main.node_registry); no ROS imports."""
+"""Node classes (one per node executable, see swarm_runtime.node_table); no ROS imports."""

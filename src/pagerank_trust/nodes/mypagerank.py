@@ -15,13 +15,11 @@ from std_msgs.msg import Float32
 from adaptive_autonomy.msg import IdValArray
 from pagerank_trust.pagerank import DistributedPageRank
 from pagerank_trust.validation import validate_idvals
-from swarm_main.convert import idval_array, idval_pairs
-from swarm_main.nodeutil import DropCounter, agent_set
+from pagerank_trust.convert import idval_array, idval_pairs
+from swarm_runtime.nodeutil import DropCounter, agent_set
 
 
 class MyPagerank(object):
-    SHARED_CONFIG = ('trust.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')

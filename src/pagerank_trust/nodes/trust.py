@@ -11,22 +11,19 @@ Publishes:  TrustTable (IdValArray, id = this agent, data = normalised trust) at
   with ~battery_reward > 0 also reward (IdVal: each robot's battery reward, once a trust period)
 Parameters (config/trust.yaml): ~RewardExpiration (s), ~external_contact_timeout (s),
   ~base_trust, ~trust_rate (Hz sim), ~max_entries, ~battery_reward (0 = off), ~contact_fade (s, 0 = thesis; mode:=improved
-  may override it, swarm_main.modes); agent_name
+  may override it, swarm_runtime.options); agent_name
 """
-import math
-
 from adaptive_autonomy.msg import IdVal, IdValArray, StateRelay
 from pagerank_trust.battery import BatteryRewards
 from pagerank_trust.trust_table import TrustTable
 from pagerank_trust.validation import validate_idvals
-from swarm_main.convert import idval_array, idval_pairs
-from swarm_main.modes import option
-from swarm_main.nodeutil import DropCounter, agent_set
+from pagerank_trust.convert import idval_array, idval_pairs
+from swarm_runtime import checks
+from swarm_runtime.options import option
+from swarm_runtime.nodeutil import DropCounter, agent_set
 
 
 class Trust(object):
-    SHARED_CONFIG = ('trust.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')
@@ -41,7 +38,7 @@ class Trust(object):
         ctx.subscribe('reward', IdVal, self.on_reward, queue_size=50)
         ctx.subscribe('in/TrustTable', IdValArray, self.on_trust_packet, queue_size=20)
         ctx.timer(1.0 / ctx.param('~trust_rate', low=0.0, low_open=True), self.on_timer)
-        # Option (issue 13): battery level as a second reward source, published on `reward` like
+        # Option: battery level as a second reward source, published on `reward` like
         # any other source, so that the bag records it.
         self.battery = BatteryRewards(option(ctx, 'battery_reward', low=0.0), base)
         self.reward_pub = None
@@ -50,12 +47,12 @@ class Trust(object):
             ctx.subscribe('states', StateRelay, self.on_state, queue_size=50)
 
     def on_state(self, msg):
-        if msg.id not in self.known or not math.isfinite(msg.stamp.to_sec()):
+        if msg.id not in self.known or not checks.is_stamp(msg.stamp.to_sec()):
             return self.drops.drop('bad state')
         self.battery.on_state(msg.id, msg.stamp.to_sec(), msg.battery)
 
     def on_reward(self, msg):
-        if msg.id not in self.known or not math.isfinite(msg.value):
+        if msg.id not in self.known or not checks.is_finite(msg.value):
             return self.drops.drop('bad reward')
         self.table.add_reward(msg.id, msg.value, self.ctx.now())
 

@@ -12,8 +12,8 @@ from std_msgs.msg import Float32
 
 from adaptive_autonomy.msg import IdValArray
 from pagerank_trust.pagerank import DistributedPageRank
-from swarm_main.convert import idval_array, idval_pairs
-from swarm_main.nodeutil import agent_set
+from pagerank_trust.convert import idval_array, idval_pairs
+from swarm_runtime.nodeutil import agent_set
 
 
 class TrustTimesPagerank(object):

@@ -3,15 +3,21 @@
 Waits until every node listed in ``/scenario/nodes`` (config/nodes.yaml, for every agent) has
 reported ready (``/scenario/ready/<node>``, set by ros_runtime.main once a node has wired its
 topics), then publishes /clock in steps of ``~step`` sim seconds, ``~speed / ~step`` ticks per
-wall second (swarm_main.simclock). After ``~duration`` sim seconds it exits; it is ``required``
+wall second (swarm_main.world.clock_schedule). After ``~duration`` sim seconds it exits; it is ``required``
 in the launch, so the whole scenario ends with it.
+
+Exit status at ``~duration`` (end_status): the verdict decides, as when the monitor ends the run.
+0 only if the monitor's verdict MISSION VERIFIED has reached the clock (on
+/<base>/mission_status, e.g. during the monitor's linger or with ~exit_on_verdict false), else 1:
+a run that reaches its duration unverified has not verified its mission.
 
 This class holds what is not wall time, so the batch runner reuses it: the checked parameters,
 the scenario description (published latched at construction) and the progress line. The
 wall-time loop (/clock ticks, /scenario/progress) is ros_runtime.run_clock.
 
 Subscribes: /scenario/mission_progress (std_msgs/String, e.g. "12/24 tasks", from the mission
-  monitor), shown in the progress line
+  monitor), shown in the progress line; /<base>/mission_status (std_msgs/String, latched: the
+  monitor's verdict line), for end_status
 Publishes: /scenario (std_msgs/String, latched: YAML of the run's configuration, for the bag),
   /clock (rosgraph_msgs/Clock), /scenario/progress (std_msgs/String, once per wall s:
   sim time, real-time factor, mission progress); the same line is logged every ~progress_period
@@ -24,9 +30,9 @@ Parameters (config/clock.yaml): ~speed (float, 1 = real time), ~step (float, sim
 import yaml
 from std_msgs.msg import String
 
-from swarm_main.nodeutil import agent_set, scenario_nodes
-from swarm_main.params import ParamError
-from swarm_main.simclock import ClockSchedule, coarse_step_warning
+from swarm_runtime.nodeutil import agent_set, scenario_nodes
+from swarm_runtime.params import ParamError
+from swarm_main.world.clock_schedule import ClockSchedule, coarse_step_warning
 
 
 def scenario_description(get, robots):
@@ -86,9 +92,19 @@ class Clock(object):
         # Latched, so a recorder that starts later still stores it; at sim time 0 in batch.
         ctx.publisher('/scenario', String, queue_size=1, latch=True).publish(String(data=self.description))
         ctx.subscribe('/scenario/mission_progress', String, self.on_mission_progress, required=False)
+        self.verdict = ''
+        ctx.subscribe('/%s/mission_status' % base, String, self.on_verdict, required=False)
 
     def on_mission_progress(self, msg):
         self.mission = msg.data
+
+    def on_verdict(self, msg):
+        self.verdict = msg.data
+
+    def end_status(self):
+        """The exit status of a run that ends at ~duration: 0 if the verdict that reached the
+        clock is MISSION VERIFIED, else 1 (module docstring)."""
+        return 0 if self.verdict.startswith('MISSION VERIFIED') else 1
 
     def progress_line(self, now, real_time_factor):
         return progress_line(now, real_time_factor, self.mission)

@@ -1,36 +1,39 @@
 """globalsync (thesis 7.1, B.1.2): the acoustic channel between agents.
 
 Relays every agent's out/<topic> to every other agent's in/<topic> through the FIFO link model
-of swarm_main.channel: bit rate and loss fall with the distance between the two agents.
+of swarm_main.channel.model: bit rate and loss fall with the distance between the two agents.
 
 Subscribes: /<agent>/out/<topic> for each agent and each ~topics entry (raw: a message of the
   wrong type or that does not deserialise is dropped and counted), /<robot>/odom
 Publishes:  /<agent>/in/<topic>, /channel/stats (adaptive_autonomy/ChannelStats)
 Parameters (config/channel.yaml, overlaid by config/channels/<test>.yaml):
-  /agents or /robot_count: the agents (swarm_main.agents)
+  /agents or /robot_count: the agents (swarm_runtime.roster)
   ~topics (dict topic -> message type), ~min_dist, ~max_dist, ~max_bps (float or inf),
   ~max_loss (0..1), ~seed (int), ~max_queue (messages waiting per link, 0 = unbounded),
+  ~queue_discipline (drop_newest | drop_oldest | per_topic: what a full queue does),
   ~fixed_positions (dict agent -> [x, y, z] for agents without odometry), /base_position
   ([x, y, z], unless BASE is in ~fixed_positions), ~tick (float, sim s between channel
   updates), ~stats_period (float, sim s), ~stats_all_links_up_to (int, agents: with more, a
   large swarm, /channel/stats comes every stats_period * agents / this sim s and carries only
   the link/topic entries whose counters changed since the previous message; the counters stay
   cumulative, so the last entry per link/topic in a bag is still its total), ~fault_repeat (float, sim s),
-  /scenario/faults (path of a fault file, swarm_main.faults; empty or unset = none)
+  /scenario/faults (path of a fault file, swarm_main.world.faults; empty or unset = none)
 Faults: a lost robot's links and blacked-out links carry nothing and a fault's extra loss drops
   messages, all counted as dropped_fault; each start and end of a fault is published on
   /scenario/faults (adaptive_autonomy/FaultEvent, latched), and every ~fault_repeat sim s all
   that happened so far again, so that a recorder that started late still has them.
-Wire format (issue 14, swarm_main.wire): ~codec (ros | compact), ~auth (bool), ~keys (key file
+Wire format (swarm_main.channel.wire): ~codec (ros | compact), ~auth (bool), ~keys (key file
   path; empty = keys derived from ~seed and written to keys.yaml next to ~output, the bag).
   (Receiver authority, the bound of a selfish claim, is the authority node's ~authority.)
   With codec ros and auth false nothing changes; otherwise the channel charges the frame's bytes and each receiver decodes and
   checks it on arrival, rejections counted by cause (bad_tag, unknown_sender, replay,
-  sender_mismatch, undecodable). Intruder and selfish-agent fault kinds (swarm_main.adversary)
+  sender_mismatch, undecodable). Intruder and selfish-agent fault kinds (swarm_main.world.adversary)
   are played here; their counts go to /channel/adversary (std_msgs/String, YAML, latched).
-  Receiver-side bounds (swarm_main.bounds, off by default): ~trust_cap (0 = off, else the largest
+  Receiver-side bounds (task_allocation.bounds, off by default): ~trust_cap (0 = off, else the largest
   share of a received TrustTable one agent may get), ~bid_cap (bool: a received bid is cut to
   what the receiver can recompute), ~bid_cap_speed (m/s); their counts go to /channel/adversary.
+  The bounds know the task tree, a layer above this one: the node table hands their class in
+  (``receiver_bounds``), so globalsync built without it refuses the options with one line.
 """
 import functools
 import importlib
@@ -42,21 +45,21 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
 from adaptive_autonomy.msg import ChannelStats, FaultEvent, LinkStats
-from swarm_main import adversary as adv
-from swarm_main import auth as authmod
-from swarm_main import bounds as boundsmod
-from swarm_main import faults as faultmodel
-from swarm_main.agents import check_known
-from swarm_main.channel import Channel, LinkModel
-from swarm_main.convert import point, stamp
-from swarm_main.nodeutil import agent_set, scenario_nodes
-from swarm_main.params import ParamError, parse_limit
-from swarm_main.runtime import EMPTY_MAPPING
-from swarm_main.codec import Rejected
-from swarm_main.wire import CODECS, Wire
+from swarm_main.world import adversary as adv
+from swarm_main.channel import auth as authmod
+from swarm_main.world import fault_file
+from swarm_runtime.roster import check_known
+from swarm_main.channel.model import DISCIPLINES, Channel, LinkModel
+from swarm_runtime.convert import point, stamp
+from swarm_runtime.nodeutil import agent_set, scenario_nodes
+from swarm_runtime.params import ParamError, parse_limit
+from swarm_runtime.contract import EMPTY_MAPPING
+from swarm_main.channel.codec import Rejected
+from swarm_main.channel.wire import CODECS, Wire
 
-# The node that publishes out/<topic> in each agent (config/nodes.yaml): the channel waits at
-# start-up for the subscriptions whose publisher the scenario runs.
+# The node that publishes out/<topic> in each agent: the channel waits at start-up for the
+# subscriptions whose publisher the scenario runs. The node table's ``publishes`` (a layer
+# above: swarm_runtime.node_table.publisher_of(), which test_node_table checks this against).
 PUBLISHER_OF = {'state': 'statemessagemanagement', 'statestamp': 'statemessagemanagement',
                 'TrustTable': 'trusttimespagerank', 'bid': 'auction', 'taskstatus': 'authority',
                 'task': 'taskfeed'}
@@ -72,7 +75,7 @@ def message_class(type_name):
 
 
 class GlobalSync(object):
-    def __init__(self, ctx):
+    def __init__(self, ctx, receiver_bounds=None):
         self.ctx = ctx
         base, robots, _ = agent_set(ctx)
         agents = [base] + robots
@@ -98,16 +101,16 @@ class GlobalSync(object):
             if cls is None:
                 raise ParamError("parameter ~topics: unknown message type %r for %s" % (type_name, topic))
             self.classes[topic] = cls
-        self.faults = faultmodel.from_params(ctx, agents)
+        self.faults = fault_file.from_params(ctx, agents)
         self.wire = self.make_wire(ctx, agents)
         self.adv = adv.Adversaries(self.faults, self.wire, agents)
         self.positions.update(self.adv.positions())
-        self.bounds = boundsmod.Bounds(ctx.param('~trust_cap', low=0.0, high=1.0), ctx.param('~bid_cap', kind=bool),
-                                       ctx.param('~bid_cap_speed', low=0.0))
+        self.bounds = self.receiver_bounds(ctx, receiver_bounds)
         self.selfish = frozenset(f.agent for f in self.adv.selfish)
         checked = self.wire.framed or self.adv or self.bounds
         self.channel = Channel(self.adv.channel_agents(), model, self.distance, seed=ctx.param('~seed', kind=int),
                                max_queue=ctx.param('~max_queue', kind=int, low=0),
+                               queue_discipline=ctx.param('~queue_discipline', kind=str, choices=DISCIPLINES),
                                blocked=self.faults.link_blocked if self.faults else None,
                                extra_loss=self.extra_loss if self.faults.of_kind('loss') else None,
                                accept=self.accept if checked else None)
@@ -138,10 +141,23 @@ class GlobalSync(object):
         stats_period = ctx.param('~stats_period', low=0.0, low_open=True)
         all_links = ctx.param('~stats_all_links_up_to', kind=int, low=1)
         n = len(self.channel.agents)
-        # Issue 10: a message of all ~N^2 x topics entries per period costs more than the rest of
+        # Many agents: a message of all ~N^2 x topics entries per period costs more than the rest of
         # a 100-agent swarm; in a large one, changed entries only and less often.
         self.stats_sent = {} if n > all_links else None   # key -> counters last published
         ctx.timer(stats_period * n / all_links if n > all_links else stats_period, self.on_stats)
+
+    @staticmethod
+    def receiver_bounds(ctx, bounds_class):
+        """The receivers' bounds of ~trust_cap, ~bid_cap and ~bid_cap_speed (task_allocation.bounds)."""
+        trust_cap = ctx.param('~trust_cap', low=0.0, high=1.0)
+        bid_cap = ctx.param('~bid_cap', kind=bool)
+        speed = ctx.param('~bid_cap_speed', low=0.0)
+        if bounds_class is None:
+            if trust_cap > 0.0 or bid_cap:
+                raise ParamError('parameter ~trust_cap/~bid_cap: receivers\' bounds need their class '
+                                 '(build globalsync through swarm_runtime.node_table)')
+            return None
+        return bounds_class(trust_cap, bid_cap, speed)
 
     def make_wire(self, ctx, agents):
         codec = ctx.param('~codec', kind=str)
@@ -167,7 +183,7 @@ class GlobalSync(object):
                             seed, path)
             else:
                 ctx.loginfo('globalsync: no key file (keys:=); frame keys derived from seed %d (no bag, so '
-                            'not written: swarm_main.auth.derive_keys(%d, roster) gives them)', seed, seed)
+                            'not written: swarm_main.channel.auth.derive_keys(%d, roster) gives them)', seed, seed)
         if codec != 'ros' or use_auth:
             ctx.loginfo('globalsync: wire format codec %s, auth %s', codec, 'on' if use_auth else 'off')
         return Wire(agents, self.classes, codec, use_auth, keys)
@@ -278,7 +294,7 @@ class GlobalSync(object):
             self.adv_pub.publish(String(data=yaml.safe_dump(summary, default_flow_style=True)))
 
     def diagnostics(self, _now):
-        """For swarm_main.diagnostics: bad messages and full-queue drops (loss and range drops
+        """For swarm_runtime.diagnostics: bad messages and full-queue drops (loss and range drops
         are the channel model, not a fault of the node), every link's rate and backlog."""
         backlog, queue_drops = {}, 0
         for (src, dst, _topic), s in self.channel.stats.items():

@@ -11,13 +11,11 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Int32
 
 from adaptive_autonomy.msg import StateRelay
-from swarm_main.convert import stamp
-from swarm_main.nodeutil import agent_set, scenario_nodes
+from swarm_runtime.convert import stamp
+from swarm_runtime.nodeutil import agent_set, scenario_nodes
 
 
 class LocalStateMessage(object):
-    SHARED_CONFIG = ('state_sync.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')

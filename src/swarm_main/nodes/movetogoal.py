@@ -9,7 +9,7 @@ import math
 from geometry_msgs.msg import PointStamped, PoseStamped
 
 from swarm_main.convert import goal_pose
-from swarm_main.nodeutil import DropCounter, scenario_nodes
+from swarm_runtime.nodeutil import DropCounter, scenario_nodes
 
 
 class MoveToGoal(object):

@@ -16,20 +16,18 @@ Parameters (config/state_sync.yaml): ~send_rate, ~statestamp_rate, ~states_rate 
 from adaptive_autonomy.msg import IdStampArray, IdVal, StateRelay
 from pagerank_trust.validation import validate_stamps
 from swarm_main.convert import stamp_array, stamp_pairs, state_msg, state_record
-from swarm_main.nodeutil import DropCounter, agent_set, scenario_nodes
+from swarm_runtime.nodeutil import DropCounter, agent_set, scenario_nodes
 from swarm_main.state_sync import StateTable, validate_state
 
 
 class StateMessageManagement(object):
-    SHARED_CONFIG = ('state_sync.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')
         base, _, self.known = agent_set(ctx)
         nodes = scenario_nodes(ctx)
         self.max_entries = ctx.param('~max_entries', kind=int, low=1)
-        # Issue 10: with more agents than this, `states` carries only the states that changed
+        # Many agents: with more agents than this, `states` carries only the states that changed
         # (its readers keep the newest stamp per agent; (N+1)^2 copies a second told them nothing).
         self.changed_only = len(self.known) > ctx.param('~states_all_up_to', kind=int, low=1)
         self.table = StateTable(self.agent, ctx.param('~relay_threshold', low=0.0), ctx.param('~reward_k'),

@@ -22,14 +22,13 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 
 from adaptive_autonomy.msg import StateRelay
-from swarm_main.convert import point, point_stamped
+from swarm_main.convert import point_stamped
+from swarm_runtime.convert import point
 from swarm_main.formation import formation_goal
-from swarm_main.nodeutil import DropCounter, agent_set
+from swarm_runtime.nodeutil import DropCounter, agent_set
 
 
 class SwarmFollow(object):
-    SHARED_CONFIG = ('mission.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')

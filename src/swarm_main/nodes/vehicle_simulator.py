@@ -9,7 +9,7 @@ Publishes:  /<robot>/odom (nav_msgs/Odometry, frame odom, child base_link, twist
 Parameters (config/simulator.yaml): ~max_speed (m/s), ~rate (Hz sim, odometry),
   ~battery_rate (Hz sim), ~battery_drain_per_metre, ~battery_drain_per_second (percent),
   ~start_positions (dict robot -> [x, y, z]; robots not listed start on a line along y,
-  ~start_spacing m apart from ~start_origin), /scenario/faults (fault file, swarm_main.faults:
+  ~start_spacing m apart from ~start_origin), /scenario/faults (fault file, swarm_main.world.faults:
   a lost robot stops where it is while it is lost; it keeps publishing its odometry, its own
   nodes do not know it is lost)
 """
@@ -20,13 +20,13 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Int32
 
-from swarm_main.agents import check_known
-from swarm_main import faults as faultmodel
-from swarm_main.convert import stamp
-from swarm_main.kinematics import Vehicle, quaternion_from_yaw_pitch
-from swarm_main.nodeutil import agent_set, scenario_nodes
-from swarm_main.params import ParamError
-from swarm_main.runtime import EMPTY_MAPPING
+from swarm_runtime.roster import check_known
+from swarm_main.world import fault_file
+from swarm_runtime.convert import stamp
+from swarm_main.world.kinematics import Vehicle, quaternion_from_yaw_pitch
+from swarm_runtime.nodeutil import agent_set, scenario_nodes
+from swarm_runtime.params import ParamError
+from swarm_runtime.contract import EMPTY_MAPPING
 
 
 def odometry(v, seconds):
@@ -47,7 +47,7 @@ class VehicleSimulator(object):
     def __init__(self, ctx):
         self.ctx = ctx
         base, robots, _ = agent_set(ctx)
-        self.faults = faultmodel.from_params(ctx, [base] + robots)
+        self.faults = fault_file.from_params(ctx, [base] + robots)
         # rosparam load skips an empty mapping, so the yaml's {} arrives as no parameter at all.
         starts = ctx.raw_param('~start_positions', EMPTY_MAPPING)
         if not isinstance(starts, dict):

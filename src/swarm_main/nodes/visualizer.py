@@ -1,4 +1,4 @@
-"""visualizer (issue 15): the swarm as one RViz MarkerArray, from recorded topics only.
+"""visualizer: the swarm as one RViz MarkerArray, from recorded topics only.
 
 One per scenario (``view:=true`` on scenario.launch / run_scenario), or fed by ``rosbag play``
 (launch/replay.launch): it reads nothing but topics a bag holds, so a replay draws what the live
@@ -22,8 +22,8 @@ from std_msgs.msg import Int32, String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from adaptive_autonomy.msg import ChannelStats, Task, TaskStatus
-from swarm_main.convert import point, stamp
-from swarm_main.nodeutil import DropCounter
+from swarm_runtime.convert import point, stamp
+from swarm_runtime.nodeutil import DropCounter
 from swarm_main.view import ViewState, markers
 
 TOPIC = '/view/markers'
@@ -119,6 +119,6 @@ class Visualizer(object):
         self.pub.publish(marker_array(markers(self.state), now))
 
     def diagnostics(self, now):
-        """For swarm_main.diagnostics: what the view holds."""
+        """For swarm_runtime.diagnostics: what the view holds."""
         return {'values': {'robots': len(self.state.robots), 'tasks': len(self.state.tasks),
                            'links': len(self.state.links)}}

@@ -26,17 +26,17 @@ Parameters (config/mission.yaml): ~relay_rate (Hz sim), ~send_jitter (0..1), ~ma
   agent_name, /scenario/seed
 """
 import functools
-import math
 
 from std_msgs.msg import String
 
 from adaptive_autonomy.msg import Bid, IdValArray, StateRelay, Task, TaskStatus
 from adaptive_autonomy.srv import Cost
-from swarm_main.convert import bid_msg, bid_record, status_msg, status_record
-from swarm_main.nodeutil import DropCounter, agent_set, jitter_key, receive_task
-from swarm_main.runtime import ServiceUnavailable
+from task_allocation.convert import bid_msg, bid_record, receive_task, status_msg, status_record
+from swarm_runtime import checks
+from swarm_runtime.nodeutil import DropCounter, agent_set, jitter_key
+from swarm_runtime.contract import ServiceUnavailable
 from task_allocation.auction import check_bid, should_reauction
-from swarm_main.modes import option
+from swarm_runtime.options import option
 from task_allocation import routing
 from task_allocation.auctioneer import AWARDS, Auctioneer
 from task_allocation.bidding import BID_RULES
@@ -46,8 +46,6 @@ from task_allocation.tasking import AUCTION, parse_bidding_state
 
 
 class Auction(object):
-    SHARED_CONFIG = ('mission.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')
@@ -66,7 +64,7 @@ class Auction(object):
             if bid_rule == 'finish_time' else (lambda length, now: -length)
         if self.core.seed_plan > 0.0 and self.agent == base:
             ctx.subscribe('states', StateRelay, self.on_state, queue_size=len(robots) * 2 + 2)
-        # Option (issue 13): false = no re-auction; a task given back after a conflict's bids
+        # Option: false = no re-auction; a task given back after a conflict's bids
         # were compared would be counted against the new owner (8.4), and self_claim rounds
         # already balance the load.
         self.reauction = option(ctx, 'reauction', kind=bool)
@@ -127,7 +125,7 @@ class Auction(object):
     def on_state(self, msg):
         stamp = msg.stamp.to_sec()
         pos = (msg.pos.x, msg.pos.y, msg.pos.z)
-        if msg.id not in self.bidders or not all(math.isfinite(v) for v in pos + (stamp,)):
+        if msg.id not in self.bidders or not all(checks.is_finite(v) for v in pos + (stamp,)):
             return self.drops.drop('bad state')
         self.core.robot_state(msg.id, pos, stamp)
 

@@ -23,10 +23,10 @@ Parameters (config/mission.yaml): ~rebroadcast_rate (Hz sim), ~send_jitter (0..1
   thesis; bid = one total order, best bid first; mode:=improved may override it and
   rebroadcast_rate), ~authority
   (claimed = thesis: a received decision carries its decider's PageRank as the decider claims it;
-  receiver (issue 14, the bound of selfish strategy (d)): this agent's own PageRank of the
+  receiver (wire format, the bound of selfish strategy (d)): this agent's own PageRank of the
   decider, from pageranks, 0 if unknown, replaces the claimed one); agent_name,
   /scenario/seed (jitter draws)
-Recovery (issue 12, /scenario/recovery true; off = the thesis): also subscribes states
+Recovery (/scenario/recovery true; off = the thesis): also subscribes states
   (adaptive_autonomy/StateRelay, every known state with its stamp) and every ~liveness_period
   releases the unfinished tasks of each owner that task_allocation.liveness finds lost (no state
   for ~owner_timeout while this agent has heard others, ~contact_window, for ~contact_settle);
@@ -34,15 +34,15 @@ Recovery (issue 12, /scenario/recovery true; off = the thesis): also subscribes 
   Received releases of a lost owner's task by another agent are accepted only in this mode.
 """
 import dataclasses
-import math
 
 from adaptive_autonomy.msg import Conflict, IdValArray, StateRelay, TaskStatus
-from swarm_main.convert import conflict_msg, status_msg, status_record
-from swarm_main.nodeutil import DropCounter, agent_set, jitter_key
-from swarm_main.modes import option
+from task_allocation.convert import conflict_msg, status_msg, status_record
+from swarm_runtime import checks
+from swarm_runtime.nodeutil import DropCounter, agent_set, jitter_key
+from swarm_runtime.options import option
 from task_allocation.arbitration import Arbiter
 from task_allocation.authority import EQUAL_AUTHORITY, RULES
-from swarm_main.params import check
+from swarm_runtime.params import check
 from task_allocation.jitter import Jitter
 from task_allocation.liveness import OwnerLiveness
 from task_allocation.status import ASSIGNED, COMPLETED, RELEASED, check_status
@@ -52,8 +52,6 @@ RECEIVED_AUTHORITY = ('claimed', 'receiver')
 
 
 class Authority(object):
-    SHARED_CONFIG = ('mission.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')
@@ -93,7 +91,7 @@ class Authority(object):
 
     def on_state(self, msg):
         stamp = msg.stamp.to_sec()
-        if msg.id not in self.known or not math.isfinite(stamp):
+        if msg.id not in self.known or not checks.is_stamp(stamp):
             return self.drops.drop('bad state')
         self.liveness.heard(msg.id, stamp, self.ctx.now())
 
@@ -108,7 +106,7 @@ class Authority(object):
             self.publish(outcome)
 
     def on_pageranks(self, msg):
-        self.view = {e.id: float(e.value) for e in msg.data if math.isfinite(e.value) and e.value >= 0.0}
+        self.view = {e.id: float(e.value) for e in msg.data if checks.is_finite(e.value) and e.value >= 0.0}
         if self.agent in self.view:
             self.authority = self.view[self.agent]
 

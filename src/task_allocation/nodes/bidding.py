@@ -24,17 +24,16 @@ from std_msgs.msg import Float32, Int32, String
 
 from adaptive_autonomy.msg import Bid, Conflict, Task, TaskStatus
 from adaptive_autonomy.srv import Cost, CostResponse
-from swarm_main.convert import bid_msg, point, status_record
-from swarm_main.nodeutil import DropCounter, receive_task
+from swarm_runtime.convert import point
+from task_allocation.convert import bid_msg, receive_task, status_record
+from swarm_runtime.nodeutil import DropCounter
 from task_allocation.auction import Bid as BidRecord
-from swarm_main.modes import option
+from swarm_runtime.options import option
 from task_allocation.bidding import BID_RULES, Bidder
 from task_allocation.tasking import BIDDING, parse_bidding_state
 
 
 class Bidding(object):
-    SHARED_CONFIG = ('mission.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')

@@ -18,17 +18,17 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, Int32
 
 from adaptive_autonomy.msg import Task, TaskStatus
-from swarm_main.convert import point, point_stamped, status_msg
-from swarm_main.nodeutil import DropCounter, receive_task
-from swarm_main.params import ParamError
+from swarm_main.convert import point_stamped
+from swarm_runtime.convert import point
+from task_allocation.convert import receive_task, status_msg
+from swarm_runtime.nodeutil import DropCounter
+from swarm_runtime.params import ParamError
 from task_allocation.execution import Executor
 from task_allocation.messages import BoundedTasking
 from task_allocation.status import COMPLETED, StatusRecord
 
 
 class Execution(object):
-    SHARED_CONFIG = ('mission.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')

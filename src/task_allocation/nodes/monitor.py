@@ -8,7 +8,9 @@ publishes the verdict line latched on mission_status, waits ~linger sim seconds 
 recorder has it, and exits 0; it is required in the launch, so this ends the scenario. At
 ~time_limit sim seconds (0 = none) it does the same with MISSION NOT VERIFIED and exits 1. If the
 scenario ends first (the clock's duration), it logs the summary and publishes the verdict on the
-way down. With ~exit_on_verdict false it stays up after the verdict (for rostest).
+way down; the run's status is then the clock's, which follows this node's latched verdict (1
+unless MISSION VERIFIED had reached it). With ~exit_on_verdict false it stays up after the
+verdict (for rostest).
 
 Subscribes: in/taskstatus (adaptive_autonomy/TaskStatus; completions of unknown tasks or from
   unknown robots are dropped and counted), branch_added (std_msgs/String: YAML of a branch the
@@ -19,19 +21,20 @@ Publishes:  mission_status (std_msgs/String, latched: the verdict line, "MISSION
 Parameters: ~mission (path; default /scenario/mission), ~time_limit (s sim; default
   /scenario/time_limit, 0 = none), config/mission.yaml: ~progress_period (s sim),
   ~linger (s sim), ~exit_on_verdict (bool)
-Faults (issue 12): for each robot a `lose` fault of /scenario/faults (swarm_main.faults) names,
+Faults (lost robots): for each robot a `lose` fault of /scenario/faults (swarm_main.world.faults) names,
   the monitor also subscribes /<robot>/completed (that robot's own completions, not over the
   channel: the scenario's ground truth) and the summary lists its lost work, tasks it completed
   that BASE never heard from it (MissionMonitor.lost_work).
-Exit status: 0 verified (or ended from outside), 1 not verified at ~time_limit.
+Exit status: 0 MISSION VERIFIED, 1 MISSION NOT VERIFIED at ~time_limit; ended from outside it
+sets none (the node that ended the run gives the status).
 """
 import yaml
 from std_msgs.msg import String
 
 from adaptive_autonomy.msg import TaskStatus
-from swarm_main import faults as faultmodel
-from swarm_main.nodeutil import DropCounter, agent_set
-from swarm_main.params import check
+from swarm_main.world import fault_file
+from swarm_runtime.nodeutil import DropCounter, agent_set
+from swarm_runtime.params import check
 from task_allocation.mission import MissionError
 from task_allocation.monitor import MissionMonitor
 from task_allocation.nodes.taskfeed import load_configured_mission
@@ -39,13 +42,11 @@ from task_allocation.status import COMPLETED
 
 
 class Monitor(object):
-    SHARED_CONFIG = ('mission.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         base, robots, _ = agent_set(ctx)
         self.robots = set(robots)
-        lost = sorted(set(f.subject for f in faultmodel.from_params(ctx, [base] + robots).of_kind('lose')))
+        lost = sorted(set(f.subject for f in fault_file.from_params(ctx, [base] + robots).of_kind('lose')))
         tree = load_configured_mission(ctx)
         limit = ctx.raw_param('~time_limit', None)
         if limit is None:

@@ -6,7 +6,7 @@ Releases tasks by auction round (task_allocation.feed: meta-tasks with their par
 ~release_per_round simple tasks per meta-task per round, 0 = all at once) and sends them at
 ~task_rate (each gap jittered by +-~send_jitter, task_allocation.jitter), new ones first, then
 round-robin until their completion has reached BASE, because the channel is lossy; every second
-send is a task still open on the market, as far as BASE knows. With ~resend_rate > 0 (issue 13
+send is a task still open on the market, as far as BASE knows. With ~resend_rate > 0 (improved mode
 option) the round-robin re-sends go at that rate instead, new and changed tasks still at
 ~task_rate. The operator can add a branch
 under the root while the mission runs (graceful human intervention, 7.6).
@@ -23,21 +23,20 @@ Publishes:  out/task and task (adaptive_autonomy/Task: to the swarm and to BASE'
 Parameters: ~mission (path; default /scenario/mission, set by scenario.launch's `mission` arg),
   config/mission.yaml: ~area ([[xmin, ymin, zmin], [xmax, ymax, zmax]] m), ~release_per_round
   (int >= 0), ~task_rate (Hz sim), ~resend_rate (Hz sim, 0 = task_rate), ~send_jitter (0..1)
-  (mode:=improved may override release_per_round, task_rate and resend_rate, swarm_main.modes);
+  (mode:=improved may override release_per_round, task_rate and resend_rate, swarm_runtime.options);
   agent_name, /scenario/seed
 """
 import yaml
 from std_msgs.msg import String
 
 from adaptive_autonomy.msg import Task, TaskStatus
-from swarm_main.convert import task_msg
-from swarm_main.nodeutil import jitter_key
-from swarm_main.modes import option
-from swarm_main.params import ParamError
-from swarm_main.view import mission_text
+from swarm_runtime.nodeutil import jitter_key
+from swarm_runtime.options import option
+from swarm_runtime.params import ParamError
+from task_allocation.convert import task_msg
 from task_allocation.feed import TaskFeed as Feed
 from task_allocation.jitter import Jitter
-from task_allocation.mission import MissionError, load_mission
+from task_allocation.mission import MissionError, load_mission, mission_text
 from task_allocation.status import ASSIGNED, COMPLETED, RELEASED
 from task_allocation.tasking import parse_bidding_state
 
@@ -54,8 +53,6 @@ def load_configured_mission(ctx):
 
 
 class TaskFeed(object):
-    SHARED_CONFIG = ('mission.yaml',)
-
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')

@@ -1,5 +1,0 @@
-import sys
-
-from swarm_main.batch.cli import main
-
-sys.exit(main())

@@ -1,0 +1,312 @@
+"""The discrete-event runtime of the batch runner: one process, no master, exact event times.
+
+``Scheduler`` is a heap of (time, seq, event): events run in time order, and events of the same
+time in the order they were scheduled (seq), so a run is the same sequence of calls every time.
+``Bus`` holds the topics and services of one run. ``BatchContext`` is the
+``runtime.NodeContext`` that every node of the run gets.
+
+What is exact here and only approximate in the rospy runtime:
+
+* A timer fires at ``t0 + k * period`` (t0: its creation time), not at the first clock step
+  after that (live sim time moves in 0.05 s steps).
+* A publish is delivered to every subscriber of the resolved topic as an event at the same sim
+  time, after the publisher's callback has returned (never re-entrantly), in publish order.
+  Subscribers are taken when the event runs, so a message published in a constructor reaches the
+  nodes built after it, as a latched or connected-later topic does in ROS. Messages travel
+  serialised: each subscriber gets the message as the wire would give it (float32 fields
+  rounded, ``header.seq`` set per publisher from 1, as rospy does), deserialised once per
+  publish and shared (a callback must not modify a message it received).
+* A service call is a direct call of the server's handler (request and response are sent
+  through their serialisation too); no server means ServiceUnavailable at once.
+* ``shutdown(code)`` of any node ends the run after the current event; then every node's
+  on_shutdown hooks run (in build order).
+
+Nothing here reads the wall clock: the recorded bag depends only on the run's arguments.
+"""
+import heapq
+import io
+import os
+import sys
+
+from swarm_runtime.contract import NodeContext, ServiceUnavailable
+
+# rosgraph_msgs/Log levels
+DEBUG, INFO, WARN, ERROR, FATAL = 1, 2, 4, 8, 16
+LEVEL_NAMES = {DEBUG: 'DEBUG', INFO: 'INFO', WARN: 'WARN', ERROR: 'ERROR', FATAL: 'FATAL'}
+
+
+class EventStorm(RuntimeError):
+    """Too many events at one sim time: some node answers its own messages for ever."""
+
+
+class Scheduler(object):
+    """A heap of (time, seq, function, args); ``run`` calls them in (time, seq) order."""
+
+    # Events at one sim time beyond this are a loop, not a scenario (a 10-robot Test 4 second
+    # has a few thousand).
+    MAX_EVENTS_PER_INSTANT = 1000000
+
+    def __init__(self):
+        self.heap = []
+        self.seq = 0
+        self.now = 0.0
+        self.stopped = False
+        self.events = 0
+
+    def at(self, time, fn, *args):
+        if time < self.now:
+            time = self.now   # never back in time
+        heapq.heappush(self.heap, (time, self.seq, fn, args))
+        self.seq += 1
+
+    def stop(self):
+        self.stopped = True
+
+    def run(self, until=None):
+        """Run events until the heap is empty, ``stop()`` or the next event is after ``until``."""
+        heap, pop = self.heap, heapq.heappop
+        same, last = 0, None
+        while heap and not self.stopped:
+            if until is not None and heap[0][0] > until:
+                break
+            time, _, fn, args = pop(heap)
+            if time == last:
+                same += 1
+                if same > self.MAX_EVENTS_PER_INSTANT:
+                    raise EventStorm('more than %d events at sim time %.6f s' % (same - 1, time))
+            else:
+                same, last = 0, time
+            self.now = time
+            self.events += 1
+            fn(*args)
+
+
+def serialize(msg):
+    buff = io.BytesIO()
+    msg.serialize(buff)
+    return buff.getvalue()
+
+
+class Topic(object):
+    __slots__ = ('name', 'subs', 'latched', 'publishers', 'types')
+
+    def __init__(self, name):
+        self.name = name
+        self.subs = []          # [(ctx, msg_class, callback, raw, required)]
+        self.latched = None     # (msg_class, data) of the last latched message delivered
+        self.publishers = []    # [ctx full names]
+        self.types = set()
+
+
+class Publisher(object):
+    """``publish(msg)``: record it, and deliver it to the topic's subscribers at this sim time."""
+
+    def __init__(self, bus, ctx, topic, msg_class, latch):
+        self.bus, self.ctx, self.topic, self.msg_class, self.latch = bus, ctx, topic, msg_class, latch
+        self.seq = 0
+        self.header = msg_class._has_header
+
+    def publish(self, msg):
+        if self.header:
+            self.seq += 1
+            msg.header.seq = self.seq     # as rospy does for every message with a header
+            if msg.header.frame_id is None:
+                msg.header.frame_id = '0'
+        data = serialize(msg)
+        cls = type(msg)
+        bus = self.bus
+        if bus.recorder is not None:
+            bus.recorder.write(self.topic.name, cls, data, bus.scheduler.now, self.ctx.full_name, self.latch)
+        bus.scheduler.at(bus.scheduler.now, bus.deliver, self.topic, cls, data, self.latch)
+
+
+class Bus(object):
+    """Topics, services and the recorder of one run."""
+
+    def __init__(self, scheduler, recorder=None):
+        self.scheduler = scheduler
+        self.recorder = recorder
+        self.topics = {}
+        self.services = {}       # resolved name -> (ctx, srv_class, handler)
+        self.current = None      # the context whose code runs now (named when it raises)
+        self.type_warned = set()
+
+    def topic(self, name):
+        t = self.topics.get(name)
+        if t is None:
+            t = self.topics[name] = Topic(name)
+        return t
+
+    def deliver(self, topic, cls, data, latch):
+        if latch:
+            topic.latched = (cls, data)
+        msg = None
+        for ctx, sub_class, callback, raw, _ in list(topic.subs):
+            if ctx.ended:
+                continue
+            if sub_class._type != cls._type:
+                if raw:
+                    self.current = ctx
+                    callback(None, 'type %s, expected %s' % (cls._type, sub_class._type))
+                elif (topic.name, ctx.full_name) not in self.type_warned:
+                    # rospy refuses the connection: the subscriber never hears this publisher
+                    self.type_warned.add((topic.name, ctx.full_name))
+                    ctx.logerr('%s: %s is published as %s, subscribed as %s: not delivered',
+                               ctx.full_name, topic.name, cls._type, sub_class._type)
+                continue
+            if msg is None:
+                msg = cls().deserialize(data)
+            self.current = ctx
+            if raw:
+                callback(msg, len(data))
+            else:
+                callback(msg)
+
+    def call(self, ctx, name, srv_class, args):
+        server = self.services.get(name)
+        if server is None:
+            raise ServiceUnavailable('no server for %s' % name)
+        server_ctx, server_class, handler = server
+        request = server_class._request_class(*args)
+        request = server_class._request_class().deserialize(serialize(request))
+        self.current = server_ctx
+        try:
+            response = handler(request)
+        finally:
+            self.current = ctx
+        return srv_class._response_class().deserialize(serialize(response))
+
+
+class Timer(object):
+    __slots__ = ('ctx', 'period', 'callback', 'oneshot', 'start', 'count', 'cancelled')
+
+    def __init__(self, ctx, period, callback, oneshot):
+        self.ctx, self.period, self.callback, self.oneshot = ctx, period, callback, oneshot
+        self.start = ctx.bus.scheduler.now
+        self.count = 0
+        self.cancelled = False
+
+    def schedule(self):
+        # Exact multiples of the period from the creation time: no drift from summing periods.
+        self.ctx.bus.scheduler.at(self.start + (self.count + 1) * self.period, self.fire)
+
+    def fire(self):
+        if self.cancelled or self.ctx.ended:
+            return
+        self.count += 1
+        if not self.oneshot:
+            self.schedule()
+        bus = self.ctx.bus
+        bus.current = self.ctx
+        self.callback(bus.scheduler.now)
+
+    def shutdown(self):
+        self.cancelled = True
+
+
+class BatchContext(NodeContext):
+    """One node's view of the run. ``params``: a swarm_runtime.batch.paramtree.ParamTree;
+    ``runner``: gets ``on_node_shutdown(ctx, code, reason)`` and ``log(ctx, level, text)``."""
+
+    def __init__(self, name, namespace, bus, params, runner):
+        self.name, self.namespace = name, namespace.strip('/')
+        self.bus, self.params, self.runner = bus, params, runner
+        self.read_private = set()
+        self.shutdown_hooks = []
+        self.publications = []   # resolved topic names this node publishes (for /rosout)
+        self.subscriptions = []  # (resolved topic, msg_class, required)
+        self.ended = False
+
+    # -- parameters -----------------------------------------------------------------------
+    def _lookup(self, resolved_name):
+        return self.params.get(resolved_name)
+
+    # -- topics and services --------------------------------------------------------------
+    def publisher(self, topic, msg_class, latch=False, queue_size=10):
+        t = self.bus.topic(self.resolve(topic))
+        t.publishers.append(self.full_name)
+        t.types.add(msg_class._type)
+        if t.name not in self.publications:
+            self.publications.append(t.name)
+        return Publisher(self.bus, self, t, msg_class, latch)
+
+    def _subscribe(self, topic, msg_class, callback, raw, required):
+        t = self.bus.topic(self.resolve(topic))
+        t.subs.append((self, msg_class, callback, raw, required))
+        self.subscriptions.append((t.name, msg_class, required))
+        if t.latched is not None:
+            # A latched message already delivered reaches a late subscriber as a new event.
+            cls, data = t.latched
+            sub = Topic(t.name)
+            sub.subs.append((self, msg_class, callback, raw, required))
+            self.bus.scheduler.at(self.bus.scheduler.now, self.bus.deliver, sub, cls, data, False)
+
+    def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
+        self._subscribe(topic, msg_class, callback, False, required)
+
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
+        self._subscribe(topic, msg_class, callback, True, required)
+
+    def service(self, name, srv_class, handler):
+        self.bus.services[self.resolve(name)] = (self, srv_class, handler)
+
+    def service_proxy(self, name, srv_class, timeout):
+        resolved = self.resolve(name)
+        bus = self.bus
+
+        def call(*args):
+            return bus.call(self, resolved, srv_class, args)
+        return call
+
+    # -- time -----------------------------------------------------------------------------
+    def now(self):
+        return self.bus.scheduler.now
+
+    def timer(self, period, callback, oneshot=False):
+        period = float(period)
+        if not period > 0.0:
+            raise ValueError('%s: timer period must be > 0, got %r' % (self.full_name, period))
+        timer = Timer(self, period, callback, oneshot)
+        timer.schedule()
+        return timer
+
+    # -- logging and life cycle -----------------------------------------------------------
+    def _log(self, level, fmt, args):
+        text = fmt % args if args else fmt
+        self.runner.log(self, level, text, _caller())
+
+    def loginfo(self, fmt, *args):
+        self._log(INFO, fmt, args)
+
+    def logwarn(self, fmt, *args):
+        self._log(WARN, fmt, args)
+
+    def logerr(self, fmt, *args):
+        self._log(ERROR, fmt, args)
+
+    def on_shutdown(self, callback):
+        self.shutdown_hooks.append(callback)
+
+    def shutdown(self, code=0, reason=''):
+        self.runner.on_node_shutdown(self, code, reason)
+
+    def run_shutdown_hooks(self):
+        hooks, self.shutdown_hooks = self.shutdown_hooks, []
+        self.bus.current = self
+        for hook in hooks:
+            hook()
+        self.ended = True
+
+
+_HERE = (os.path.abspath(__file__).rstrip('c'),)
+
+
+def _caller():
+    """(file, function, line) of the node code that logged, for rosgraph_msgs/Log."""
+    frame = sys._getframe(2)
+    while frame is not None:
+        path = frame.f_code.co_filename
+        if not (path.endswith('runtime.py') or path in _HERE or path.endswith('nodeutil.py')):
+            return os.path.basename(path), frame.f_code.co_name, frame.f_lineno
+        frame = frame.f_back
+    return '', '', 0

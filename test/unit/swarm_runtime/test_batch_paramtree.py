@@ -1,0 +1,61 @@
+"""The batch runner builds the parameter tree and the node set that roslaunch builds from
+launch/scenario.launch (read here by roslaunch itself, no master), for the arguments
+run_scenario hands it, so every node reads the same values in both runtimes."""
+import os
+
+import pytest
+
+from swarm_runtime import launch_args as scenario_args
+from swarm_runtime.batch.paramtree import ParamTree, convert_value, scenario_tree
+from swarm_runtime.batch.cli import scenario_values
+
+roslaunch_config = pytest.importorskip('roslaunch.config')
+LAUNCH = os.path.join(scenario_args.PACKAGE_DIR, 'launch', 'scenario.launch')
+ROS_ONLY = {'/rosdistro', '/rosversion'}
+
+
+def live_tree(argv):
+    values, given = scenario_args.parse(argv)
+    config = roslaunch_config.load_config_default([(LAUNCH, scenario_args.to_argv(values, given))], None,
+                                                  assign_machines=False)
+    params = {k: p.value for k, p in config.params.items() if k not in ROS_ONLY}
+    nodes = sorted((n.namespace.strip('/'), n.name) for n in config.nodes if n.name not in ('clock', 'record'))
+    return params, nodes
+
+
+def normalised(params):
+    # $(find) goes through the workspace's symlink, scenario_args through the checkout
+    return {k: os.path.realpath(v) if k == '/scenario/mission' else v for k, v in params.items()}
+
+
+@pytest.mark.parametrize('argv', [
+    ['agents:=2', 'channel:=test1', 'speed:=5', 'bag:=/tmp/x.bag'],
+    ['agents:=4', 'channel:=%s/config/channels/test4.yaml' % scenario_args.PACKAGE_DIR, 'seed:=7',
+     'time_limit:=100.5', 'duration:=0', 'step:=0.1',
+     'mission:=%s/config/missions/small.yaml' % scenario_args.PACKAGE_DIR],
+    [],
+])
+def test_the_tree_and_nodes_are_the_launch_files(argv):
+    live_params, live_nodes = live_tree(argv)
+    tree, nodes = scenario_tree(scenario_values(argv))
+    mine = tree.flat()
+    # The one key only the batch runner sets: the report's "runtime" (live runs say live).
+    assert mine.pop('/scenario/runtime') == 'batch' and '/scenario/runtime' not in live_params
+    assert sorted(mine) == sorted(live_params)
+    mine, live_params = normalised(mine), normalised(live_params)
+    for key in sorted(live_params):
+        assert (key, mine[key], type(mine[key])) == (key, live_params[key], type(live_params[key]))
+    assert sorted(nodes) == live_nodes
+
+
+def test_launch_text_converts_as_roslaunch_does():
+    assert [convert_value(t) for t in ('3', '5.0', 'true', 'False', 'test2', '1_0', '')] == \
+        [3, 5.0, True, False, 'test2', '1_0', '']
+
+
+def test_a_namespace_reads_as_its_subtree_and_values_are_copies():
+    tree = ParamTree()
+    tree.load('/a', {'x': [1, 2], 'y': {'z': 1}, 'empty': {}})
+    assert tree.get('/a') == {'x': [1, 2], 'y': {'z': 1}}
+    tree.get('/a/x').append(3)
+    assert tree.get('/a/x') == [1, 2]
