@@ -41,8 +41,8 @@ tier() {   # name, command...: a suite whose time goes into the closing summary
   times+=("$1: $last_took s")
 }
 
-python_files() {   # every Python file: *.py, and executables whose shebang names python (nodes/, scripts/)
-  find src analysis test scripts nodes bench -type f ! -path '*/__pycache__/*' | sort | while read -r f; do
+python_files() {   # every Python file (docs/examples too): *.py, and executables whose shebang names python (nodes/, scripts/)
+  find src analysis test scripts nodes bench docs/examples -type f ! -path '*/__pycache__/*' | sort | while read -r f; do
     case "$f" in
       *.py) echo "$f" ;;
       *) head -n 1 "$f" | grep -q '^#!.*python' && echo "$f" ;;
