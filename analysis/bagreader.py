@@ -245,112 +245,142 @@ def _split(topic):
 def read_run(path):
     """Read the bag at ``path`` (``.bag`` or ``.bag.active``) into a ``RunData``."""
     run = RunData(source=os.path.abspath(path), name=bag_name(path))
-    links = {}
     with open_bag(path) as (bag, reindexed):
         run.reindexed = reindexed
         if bag.get_message_count() == 0:
             return run
-        start = bag.get_start_time()
-        run.start_time = start
-        run.duration = bag.get_end_time() - start
-        t0 = run.time_origin = start if start > WALL_CLOCK else 0.0
-        run.message_count = bag.get_message_count()
-        agents = set()
         info = bag.get_type_and_topic_info().topics
-        run.topic_counts = {tp: int(i.message_count) for tp, i in info.items()}
         topics = [tp for tp in info if _wanted(tp)]
-        for topic, msg, stamp in bag.read_messages(topics=topics):
-            t = stamp.to_sec() - t0
-            if topic == '/rosout':   # only the monitor's lines: what BASE counted, before its verdict
-                if msg.msg.startswith(MONITOR_PREFIX):
-                    run.monitor_log.append((t, msg.msg[len(MONITOR_PREFIX):]))
-                continue
-            if topic == '/BASE/mission_tree':
-                try:
-                    tree = yaml.safe_load(msg.data)
-                except yaml.YAMLError as err:
-                    log.warning('/BASE/mission_tree is not valid YAML (%s)', err)
-                    tree = None
-                run.mission_tree = tree if isinstance(tree, dict) else None
-                continue
-            if topic == '/scenario':
-                run.scenario_text = msg.data
-                try:
-                    run.scenario = yaml.safe_load(msg.data)
-                except yaml.YAMLError as err:
-                    log.warning('/scenario is not valid YAML (%s)', err)
-                    run.scenario = None
-                if not isinstance(run.scenario, dict):
-                    run.scenario = None
-                continue
-            if topic == '/scenario/faults':   # globalsync repeats them for late recorders
-                rec = {'t': msg.stamp.to_sec() - t0, 'kind': msg.kind, 'subject': msg.subject,
-                       'starting': bool(msg.starting), 'index': int(msg.index)}
-                if rec not in run.faults:
-                    run.faults.append(rec)
-                continue
-            if topic == '/channel/stats':
-                run.channel_messages += 1
-                run.channel_last_time = t
-                for ln in msg.links:
-                    rec = {'src': ln.src, 'dst': ln.dst, 'topic': ln.topic}
-                    rec.update({f: int(getattr(ln, f)) for f in _LINK_FIELDS})
-                    rec.update({f: float(getattr(ln, f)) for f in _LINK_FLOATS})
-                    rec.update({f: (int(getattr(ln, f)) if hasattr(ln, f) else None)
-                                for f in _LINK_CAUSES})
-                    links[(ln.src, ln.dst, ln.topic)] = rec  # cumulative: the last one counts
-                continue
-            relayed = _relayed_state(topic)
-            if relayed is not None:
-                run.state_relays.append({'t': t, 'agent': relayed[0], 'dir': relayed[1],
-                                         'sender': msg.sender, 'id': msg.id, 'stamp': msg.stamp.to_sec()})
-                continue
-            if topic == '/BASE/in/taskstatus':
-                run.base_in_taskstatus.append({'t': t, 'agent': 'BASE', 'sender': msg.sender,
-                                               'task': int(msg.id), 'status': msg.status,
-                                               'owner': msg.owner})
-                continue
-            if topic == '/BASE/state':
-                if msg.id == 'BASE':   # BASE's own state, not one it relays
-                    run.base_position.append((t, msg.pos.x, msg.pos.y, msg.pos.z))
-                continue
-            parts = _split(topic)
-            if parts is None:
-                continue
-            agent, name = parts
-            if name in _SERIES_TOPICS:
-                getattr(run, _SERIES_TOPICS[name]).setdefault(agent, []).append((t, float(msg.data)))
-            elif name == 'odom':
-                p = msg.pose.pose.position
-                run.odom.setdefault(agent, []).append((t, p.x, p.y, p.z))
-            elif name == 'TrustTable':
-                run.trust.setdefault(agent, []).append(
-                    (t, {iv.id: float(iv.value) for iv in msg.data}))
-            elif name == 'bid':
-                run.bids.append({'t': t, 'agent': agent, 'sender': msg.sender or agent,
-                                 'task': int(msg.id), 'auction': int(msg.auction),
-                                 'bid': float(msg.bid)})
-            elif name == 'conflict':
-                rec = {'t': t, 'agent': msg.agent or agent, 'task': int(msg.task)}
-                for side in ('winner', 'loser'):
-                    rec[side + '_owner'] = getattr(msg, side + '_owner')
-                    rec[side + '_decider'] = getattr(msg, side + '_decider')
-                    rec[side + '_authority'] = float(getattr(msg, side + '_authority'))
-                    rec[side + '_bid'] = float(getattr(msg, side + '_bid'))
-                    stamp = getattr(msg, side + '_stamp', None)   # absent in bags before 2026-12
-                    rec[side + '_stamp'] = stamp.to_sec() if stamp is not None else None
-                run.conflicts.append(rec)
-            elif name == 'taskstatus':
-                run.taskstatus.append({'t': t, 'agent': agent, 'sender': msg.sender,
-                                       'task': int(msg.id), 'status': msg.status,
-                                       'stamp': msg.stamp.to_sec(),
-                                       'owner': msg.owner, 'authority': float(msg.authority),
-                                       'bid': float(msg.bid)})
-            elif name == 'mission_status':
-                run.mission_status.append((t, msg.data))
-            else:
-                continue
-            agents.add(agent)
+        messages = ((topic, msg, stamp.to_sec()) for topic, msg, stamp in bag.read_messages(topics=topics))
+        return fill_run(run, bag.get_start_time(), bag.get_end_time(), bag.get_message_count(),
+                        {tp: int(i.message_count) for tp, i in info.items()}, messages)
+
+
+def run_from_records(records, source, name='run'):
+    """A ``RunData`` from a batch recorder's in-memory ``records`` [(topic, connection id, secs,
+    nsecs, class, bytes)] (swarm_runtime.batch.recorder), the same as ``read_run`` gives for
+    the bag those records make: the messages in the order rosbag reads them (by time, then by
+    connection), each deserialised from the bytes it was sent as."""
+    run = RunData(source=source, name=name)
+    if not records:
+        return run
+    counts = {}
+    for rec in records:
+        counts[rec[0]] = counts.get(rec[0], 0) + 1
+    wanted = {tp for tp in counts if _wanted(tp)}
+    chosen = sorted((r for r in records if r[0] in wanted), key=lambda r: (r[2], r[3], r[1]))
+    first, last = min(records, key=lambda r: (r[2], r[3])), max(records, key=lambda r: (r[2], r[3]))
+    messages = ((topic, cls().deserialize(data), _to_sec(secs, nsecs))
+                for topic, _, secs, nsecs, cls, data in chosen)
+    return fill_run(run, _to_sec(first[2], first[3]), _to_sec(last[2], last[3]), len(records), counts, messages)
+
+
+def _to_sec(secs, nsecs):
+    return float(secs) + float(nsecs) / 1e9   # genpy.Time.to_sec
+
+
+def fill_run(run, start, end, message_count, topic_counts, messages):
+    """Fill ``run`` from the wanted ``messages`` [(topic, message, record time s)] in read order;
+    ``start``/``end``: the first and last record time of all messages."""
+    links = {}
+    run.start_time = start
+    run.duration = end - start
+    t0 = run.time_origin = start if start > WALL_CLOCK else 0.0
+    run.message_count = message_count
+    run.topic_counts = topic_counts
+    agents = set()
+    for topic, msg, stamp in messages:
+        t = stamp - t0
+        if topic == '/rosout':   # only the monitor's lines: what BASE counted, before its verdict
+            if msg.msg.startswith(MONITOR_PREFIX):
+                run.monitor_log.append((t, msg.msg[len(MONITOR_PREFIX):]))
+            continue
+        if topic == '/BASE/mission_tree':
+            try:
+                tree = yaml.safe_load(msg.data)
+            except yaml.YAMLError as err:
+                log.warning('/BASE/mission_tree is not valid YAML (%s)', err)
+                tree = None
+            run.mission_tree = tree if isinstance(tree, dict) else None
+            continue
+        if topic == '/scenario':
+            run.scenario_text = msg.data
+            try:
+                run.scenario = yaml.safe_load(msg.data)
+            except yaml.YAMLError as err:
+                log.warning('/scenario is not valid YAML (%s)', err)
+                run.scenario = None
+            if not isinstance(run.scenario, dict):
+                run.scenario = None
+            continue
+        if topic == '/scenario/faults':   # globalsync repeats them for late recorders
+            rec = {'t': msg.stamp.to_sec() - t0, 'kind': msg.kind, 'subject': msg.subject,
+                   'starting': bool(msg.starting), 'index': int(msg.index)}
+            if rec not in run.faults:
+                run.faults.append(rec)
+            continue
+        if topic == '/channel/stats':
+            run.channel_messages += 1
+            run.channel_last_time = t
+            for ln in msg.links:
+                rec = {'src': ln.src, 'dst': ln.dst, 'topic': ln.topic}
+                rec.update({f: int(getattr(ln, f)) for f in _LINK_FIELDS})
+                rec.update({f: float(getattr(ln, f)) for f in _LINK_FLOATS})
+                rec.update({f: (int(getattr(ln, f)) if hasattr(ln, f) else None)
+                            for f in _LINK_CAUSES})
+                links[(ln.src, ln.dst, ln.topic)] = rec  # cumulative: the last one counts
+            continue
+        relayed = _relayed_state(topic)
+        if relayed is not None:
+            run.state_relays.append({'t': t, 'agent': relayed[0], 'dir': relayed[1],
+                                     'sender': msg.sender, 'id': msg.id, 'stamp': msg.stamp.to_sec()})
+            continue
+        if topic == '/BASE/in/taskstatus':
+            run.base_in_taskstatus.append({'t': t, 'agent': 'BASE', 'sender': msg.sender,
+                                           'task': int(msg.id), 'status': msg.status,
+                                           'owner': msg.owner})
+            continue
+        if topic == '/BASE/state':
+            if msg.id == 'BASE':   # BASE's own state, not one it relays
+                run.base_position.append((t, msg.pos.x, msg.pos.y, msg.pos.z))
+            continue
+        parts = _split(topic)
+        if parts is None:
+            continue
+        agent, name = parts
+        if name in _SERIES_TOPICS:
+            getattr(run, _SERIES_TOPICS[name]).setdefault(agent, []).append((t, float(msg.data)))
+        elif name == 'odom':
+            p = msg.pose.pose.position
+            run.odom.setdefault(agent, []).append((t, p.x, p.y, p.z))
+        elif name == 'TrustTable':
+            run.trust.setdefault(agent, []).append(
+                (t, {iv.id: float(iv.value) for iv in msg.data}))
+        elif name == 'bid':
+            run.bids.append({'t': t, 'agent': agent, 'sender': msg.sender or agent,
+                             'task': int(msg.id), 'auction': int(msg.auction),
+                             'bid': float(msg.bid)})
+        elif name == 'conflict':
+            rec = {'t': t, 'agent': msg.agent or agent, 'task': int(msg.task)}
+            for side in ('winner', 'loser'):
+                rec[side + '_owner'] = getattr(msg, side + '_owner')
+                rec[side + '_decider'] = getattr(msg, side + '_decider')
+                rec[side + '_authority'] = float(getattr(msg, side + '_authority'))
+                rec[side + '_bid'] = float(getattr(msg, side + '_bid'))
+                stamp = getattr(msg, side + '_stamp', None)   # absent in bags before 2026-12
+                rec[side + '_stamp'] = stamp.to_sec() if stamp is not None else None
+            run.conflicts.append(rec)
+        elif name == 'taskstatus':
+            run.taskstatus.append({'t': t, 'agent': agent, 'sender': msg.sender,
+                                   'task': int(msg.id), 'status': msg.status,
+                                   'stamp': msg.stamp.to_sec(),
+                                   'owner': msg.owner, 'authority': float(msg.authority),
+                                   'bid': float(msg.bid)})
+        elif name == 'mission_status':
+            run.mission_status.append((t, msg.data))
+        else:
+            continue
+        agents.add(agent)
     run.channel_links = [links[k] for k in sorted(links)]
     run.agents = sort_agents(agents)
     # Robots are the agents with a vehicle; BASE is never one, even if it publishes a position.

@@ -228,20 +228,27 @@ def draw(series, outdir, config=None, xlabel=figures.TIME_LABEL, pagerank_floor=
     return files, plotted
 
 
-def analyse_run(run, outdir, dt=1.0):
-    """Figures, report.md and metrics.json for a RunData; returns {'metrics', 'series', 'plotted'}."""
+def analyse_run(run, outdir, dt=1.0, draw_figures=True, report=True):
+    """Figures, report.md and metrics.json for a RunData (from a bag: ``analyse_bag``; from a
+    batch run's memory: ``swarm_runtime.batch.seed``); returns {'metrics', 'series', 'plotted'}.
+    Without ``draw_figures`` no PNG is drawn and ``figures`` is null."""
     os.makedirs(outdir, exist_ok=True)
     m, series = compute(run, dt)
-    figures.set_fault_marks(m['faults'])   # every time-series figure marks the faults
-    m['figures'], plotted = draw(
-        series, outdir, m['config'],
-        xlabel=figures.TIME_LABEL if not m['time_origin'] else figures.BAG_TIME_LABEL,
-        pagerank_floor=m['pagerank_reference']['floor'], utility_cap=m['task_utility_cap']['cap'])
+    plotted = {}
+    if draw_figures:
+        figures.set_fault_marks(m['faults'])   # every time-series figure marks the faults
+        m['figures'], plotted = draw(
+            series, outdir, m['config'],
+            xlabel=figures.TIME_LABEL if not m['time_origin'] else figures.BAG_TIME_LABEL,
+            pagerank_floor=m['pagerank_reference']['floor'], utility_cap=m['task_utility_cap']['cap'])
+    else:
+        m['figures'] = None
     m = _jsonable(m)
     with open(os.path.join(outdir, 'metrics.json'), 'w') as f:
         json.dump(m, f, indent=1, allow_nan=False)
-    with open(os.path.join(outdir, 'report.md'), 'w') as f:
-        f.write(render_report(m))
+    if report:
+        with open(os.path.join(outdir, 'report.md'), 'w') as f:
+            f.write(render_report(m))
     return {'metrics': m, 'series': series, 'plotted': plotted}
 
 

@@ -675,6 +675,9 @@ def render_report(m):
                       'unfinished tasks.\n')
 
     figs = m['figures']
+    if figs is None:   # analysed without figures (a sweep's seed): say so, not "no messages"
+        md.append('_Figures not drawn for this run (analysed without figures)._\n')
+        figs = {'trust': {}}
     md.append('## PageRank over time\n')
     _figure(md, 'PageRank over time', figs.get('pagerank'), 'No MyPagerank messages recorded.')
     md.extend(pagerank_lines(m))
@@ -697,7 +700,7 @@ def render_report(m):
               'PageRank (7.3.2), so an agent in contact with one other agent only gives it all its '
               'trust: a lone contact shows as 1.0 however little was exchanged (a robot always also '
               'gives BASE its constant base trust, so for a robot the lone entry is BASE).\n')
-    if not figs.get('trust'):
+    if not figs.get('trust') and m['figures'] is not None:
         md.append('_No TrustTable messages recorded._\n')
     for agent, fname in figs.get('trust', {}).items():
         md.append('### %s\n' % agent)

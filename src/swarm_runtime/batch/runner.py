@@ -58,11 +58,14 @@ class BatchRun(object):
     """``args``: scenario.launch arguments as text (every one: agents, channel, speed, seed,
     duration, bag, step, mission, time_limit). ``bag``: path to record to, or None.
     ``nodes``: [(namespace, node name)] to build instead of the launch's set; ``classes``:
-    {node name: class} instead of swarm_runtime.node_table (both for tests)."""
+    {node name: class} instead of swarm_runtime.node_table (both for tests). ``keep_records``:
+    the recorder also holds every message in memory (``recorder.records``), with or without a
+    bag, for an analysis without a bag (swarm_runtime.batch.seed)."""
 
     PROGRESS_PERIOD = 1.0    # sim s between /scenario/progress messages
 
-    def __init__(self, args, bag=None, screen=None, verbose=False, nodes=None, classes=None, log_file=None):
+    def __init__(self, args, bag=None, screen=None, verbose=False, nodes=None, classes=None, log_file=None,
+                 keep_records=False):
         self.args = dict(args)
         self.screen = screen if screen is not None else sys.stdout
         self.log_file = log_file
@@ -72,9 +75,9 @@ class BatchRun(object):
         self.classes = classes
         self.scheduler = Scheduler()
         self.recorder = None
-        if bag:
-            from swarm_runtime.batch.recorder import Recorder   # rosbag only when recording
-            self.recorder = Recorder(bag)
+        if bag or keep_records:
+            from swarm_runtime.batch.recorder import Recorder
+            self.recorder = Recorder(bag or None, keep=keep_records)
         self.bus = Bus(self.scheduler, self.recorder)
         self.contexts = []
         self.nodes = {}
