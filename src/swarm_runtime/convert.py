@@ -12,8 +12,18 @@ import genpy
 
 
 def stamp(seconds):
-    """float sim seconds -> genpy.Time."""
+    """float sim seconds -> genpy.Time (genpy.Time.from_sec's value, without its generic
+    constructor when the value needs no normalising: a message or two per publish)."""
+    secs = int(seconds)
+    nsecs = int((seconds - secs) * 1000000000)
+    if secs >= 0 and 0 <= nsecs < 1000000000 and type(secs) is int:
+        t = _new_time(genpy.Time)
+        t.secs, t.nsecs = secs, nsecs
+        return t
     return genpy.Time.from_sec(seconds)
+
+
+_new_time = object.__new__
 
 
 def point(msg):

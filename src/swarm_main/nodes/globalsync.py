@@ -276,18 +276,21 @@ class GlobalSync(object):
                 self.stats_sent[key] = mark
             src, dst, topic = key
             dist = self.distance(src, dst)
-            out.links.append(LinkStats(
-                src=src, dst=dst, topic=topic,
-                offered_msgs=s.offered_msgs, offered_bytes=s.offered_bytes,
-                delivered_msgs=s.delivered_msgs, delivered_bytes=s.delivered_bytes,
-                dropped_msgs=s.dropped_msgs, dropped_bytes=s.dropped_bytes,
-                dropped_loss=s.dropped_loss, dropped_range=s.dropped_range, dropped_queue=s.dropped_queue,
-                dropped_fault=s.dropped_fault,
-                dropped_bad_tag=s.dropped_bad_tag, dropped_unknown_sender=s.dropped_unknown_sender,
-                dropped_replay=s.dropped_replay, dropped_sender_mismatch=s.dropped_sender_mismatch,
-                dropped_undecodable=s.dropped_undecodable,
-                queue_length=s.queued, mean_latency=s.mean_latency, max_latency=s.latency_max,
-                distance=dist, bps=self.channel.model.bps(dist)))
+            # LinkStats() and attribute stores: genpy's keyword constructor checks every name
+            # against every field, for thousands of links a second in a large swarm
+            ln = LinkStats()
+            ln.src, ln.dst, ln.topic = src, dst, topic
+            ln.offered_msgs, ln.offered_bytes = s.offered_msgs, s.offered_bytes
+            ln.delivered_msgs, ln.delivered_bytes = s.delivered_msgs, s.delivered_bytes
+            ln.dropped_msgs, ln.dropped_bytes = s.dropped_msgs, s.dropped_bytes
+            ln.dropped_loss, ln.dropped_range, ln.dropped_queue = s.dropped_loss, s.dropped_range, s.dropped_queue
+            ln.dropped_fault = s.dropped_fault
+            ln.dropped_bad_tag, ln.dropped_unknown_sender = s.dropped_bad_tag, s.dropped_unknown_sender
+            ln.dropped_replay, ln.dropped_sender_mismatch = s.dropped_replay, s.dropped_sender_mismatch
+            ln.dropped_undecodable = s.dropped_undecodable
+            ln.queue_length, ln.mean_latency, ln.max_latency = s.queued, s.mean_latency, s.latency_max
+            ln.distance, ln.bps = dist, self.channel.model.bps(dist)
+            out.links.append(ln)
         self.stats_pub.publish(out)
         if self.adv_pub is not None:
             summary = dict(self.adv.summary(), **self.bounds.summary()) if self.bounds else self.adv.summary()

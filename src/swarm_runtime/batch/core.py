@@ -105,6 +105,7 @@ class Publisher(object):
         self.bus, self.ctx, self.topic, self.msg_class, self.latch = bus, ctx, topic, msg_class, latch
         self.seq = 0
         self.header = msg_class._has_header
+        self.callerid = ctx.full_name
 
     def publish(self, msg):
         if self.header:
@@ -116,7 +117,7 @@ class Publisher(object):
         cls = type(msg)
         bus = self.bus
         if bus.recorder is not None:
-            bus.recorder.write(self.topic.name, cls, data, bus.scheduler.now, self.ctx.full_name, self.latch)
+            bus.recorder.write(self.topic.name, cls, data, bus.scheduler.now, self.callerid, self.latch)
         bus.scheduler.at(bus.scheduler.now, bus.deliver, self.topic, cls, data, self.latch)
 
 

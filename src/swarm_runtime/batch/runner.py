@@ -80,6 +80,7 @@ class BatchRun(object):
             self.recorder = Recorder(bag or None, keep=keep_records)
         self.bus = Bus(self.scheduler, self.recorder)
         self.contexts = []
+        self.config_keys = {}
         self.nodes = {}
         self.first_end = None       # (node name, code, reason) of the first node to end
         self.status = None
@@ -143,7 +144,10 @@ class BatchRun(object):
             return
         # a class given for a test says which config files it shares; the table knows the others'
         files = getattr(cls, 'SHARED_CONFIG', ()) if self.classes is not None else node_table.shared_config(ctx.name)
-        shared = runtime.config_keys(files)
+        files = tuple(files)
+        shared = self.config_keys.get(files)
+        if shared is None:   # one parse per set of files, not one per node
+            shared = self.config_keys[files] = runtime.config_keys(files)
         for key in runtime.unread_params(sorted(private), ctx.read_private, shared):
             ctx.logwarn('%s: parameter ~%s is set but no node reads it (misspelt?)', ctx.full_name, key)
 
