@@ -7,7 +7,8 @@ sim s of that child and the real-time factor it gives one core to itself (sim s 
 measured sim s / wall s is printed too, it drops when other jobs share the core); the start-up
 (building every node: each agent's parameters from the config files) apart; the child's peak
 memory (ru_maxrss). Prints a table; asserts nothing. ``--profile N`` adds a cProfile of a run with N agents (own time grouped by module, and
-the top functions). ``--figure PNG`` plots CPU s per sim s against N (log-log); ``--live FILE``
+the top functions). The memory curve: resident MB and the real-time factor so far every
+``--sample`` sim s of each run (memory should stay flat once the swarm is running). ``--figure PNG`` plots CPU s per sim s against N (log-log); ``--live FILE``
 adds the live layouts' columns from bench/bench_layout.py (a JSON file {"node": {N: cpu per sim
 s}, "agent": {...}}) to the table and the figure.
 
@@ -66,9 +67,18 @@ def measure(opts, n, conn):
     loop = {}
     scheduler_run = run.scheduler.run
 
-    def timed_loop(*args, **kwargs):
+    memory = []   # (sim s, resident MB, loop CPU s) every --sample sim s: does the run grow?
+
+    def timed_loop(until=None):
         loop['cpu'], loop['wall'] = time.process_time(), time.perf_counter()
-        return scheduler_run(*args, **kwargs)
+        step = 0.0
+        while True:   # the same events in the same order, the loop only paused to sample
+            step += opts.sample
+            end = step if until is None or step < until else until
+            scheduler_run(until=end)
+            memory.append((run.scheduler.now, resident_mb(), time.process_time() - loop['cpu']))
+            if run.scheduler.stopped or not run.scheduler.heap or end == until:
+                return
     run.scheduler.run = timed_loop
     wall0, cpu0 = time.perf_counter(), time.process_time()
     status = run.run()
@@ -89,8 +99,30 @@ def measure(opts, n, conn):
                'startup_cpu_s': loop['cpu'] - cpu0, 'startup_wall_s': loop['wall'] - wall0,
                'cpu_per_sim_s': cpu / sim, 'rtf': sim / wall if wall else None, 'rtf_cpu': sim / cpu if cpu else None,
                'peak_mb': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
-               'events_per_sim_s': run.scheduler.events / sim if sim else None, 'bag_mb': bag_mb})
+               'events_per_sim_s': run.scheduler.events / sim if sim else None, 'bag_mb': bag_mb,
+               'memory': memory})
     conn.close()
+
+
+def resident_mb():
+    """This process's resident memory now (MB), from /proc (ru_maxrss is only the peak)."""
+    try:
+        with open('/proc/self/statm') as f:
+            return int(f.read().split()[1]) * os.sysconf('SC_PAGE_SIZE') / 1e6
+    except (OSError, ValueError):
+        return float('nan')
+
+
+def print_memory(rows):
+    """The memory curve of each run: resident MB and the real-time factor so far."""
+    for r in rows:
+        if r.get('error') or not r.get('memory'):
+            continue
+        print('\nmemory and real-time factor over the run, %d AUVs (sim s: resident MB, sim s / loop CPU s so far):'
+              % r['agents'])
+        print('  ' + ', '.join('%.0f s: %.0f MB %.1fx' % (t, mb, t / cpu if cpu else float('nan'))
+                               for t, mb, cpu in r['memory']))
+    sys.stdout.flush()
 
 
 def in_child(opts, n):
@@ -173,6 +205,7 @@ def main():
     p.add_argument('--duration', type=float, default=120.0, help='sim s per run')
     p.add_argument('--channel', default='test4')
     p.add_argument('--seed', type=int, default=0)
+    p.add_argument('--sample', type=float, default=30.0, help='sim s between memory samples')
     p.add_argument('--bag', action='store_true', help='record a bag (deleted after) as a real run does')
     p.add_argument('--profile', type=int, default=0, metavar='N', help='also profile a run with N agents')
     p.add_argument('--top', type=int, default=15)
@@ -215,6 +248,7 @@ def main():
     for n in ns:
         rows.append(in_child(opts, n))
         print_row(rows[-1], live)
+    print_memory(rows)
     if opts.json:
         with open(opts.json, 'w') as f:
             json.dump({'channel': opts.channel, 'seed': opts.seed, 'duration': opts.duration,

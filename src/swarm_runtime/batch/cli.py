@@ -10,7 +10,8 @@ Scenario arguments are those of launch/scenario.launch (checked by swarm_runtime
 batch run goes as fast as it can on exact event times). Batch arguments:
 
   seeds:=0-29 | 0,3,5   several seeds, each in a worker process, one after the other per worker
-  out:=DIR              DIR/seed<N>/run.bag, run.log and, through analysis.pipeline, metrics.json,
+  out:=DIR              DIR/seed<N>/run.bag, run.log and, through analysis.pipeline from the run's
+                        messages in memory (swarm_runtime.batch.seed), metrics.json,
                         report.md and the figures; DIR/seeds.json: every seed's status and verdict
   jobs:=N               worker processes (default: the number of cores)
   set:=KEY=VALUE,...    override parameters of the scenario after the launch's defaults, e.g.
@@ -31,7 +32,6 @@ differ between two runs; the channel's draws and the senders' jitter follow ``se
 import json
 import os
 import sys
-import time
 
 BATCH_ARGS = ('seeds', 'out', 'jobs', 'verbose', 'set')
 
@@ -130,40 +130,15 @@ def run_one(args, bag=None, screen=None, verbose=False, log=None):
     return BatchRun(args, bag=bag, screen=screen, verbose=verbose, log_file=log).run()
 
 
-def _verdict(outdir):
-    try:
-        with open(os.path.join(outdir, 'metrics.json')) as f:
-            m = json.load(f)
-        return m['verdict'].get('text'), m['verdict'].get('time')
-    except (OSError, ValueError, KeyError, AttributeError):
-        return None, None
-
-
 def seed_job(job):
-    """One seed in a worker: the run (its screen lines into run.log), then the analysis."""
+    """One seed in a worker: the run (its screen lines into run.log, its bag into run.bag),
+    then the analysis from the run's messages in memory (the metrics.json of that bag)."""
+    from swarm_runtime.batch.seed import run_seed
     args, seed, out, verbose = job
     folder = os.path.join(out, 'seed%d' % seed)
-    os.makedirs(folder, exist_ok=True)
-    bag = os.path.join(folder, 'run.bag')
-    args = dict(args, seed=str(seed), bag=bag)
-    wall = time.monotonic()
-    with open(os.path.join(folder, 'run.log'), 'w') as log, open(os.devnull, 'w') as quiet:
-        stderr = sys.stderr
-        sys.stderr = quiet     # every line is in run.log; the console gets one line per seed
-        try:
-            status = run_one(args, bag=bag, screen=quiet, verbose=verbose, log=log)
-        finally:
-            sys.stderr = stderr
-    wall = time.monotonic() - wall
-    analysis_error = None
-    if os.path.isfile(bag):
-        try:
-            analyse(bag, folder)
-        except Exception as err:   # the run's status stands; the summary says what failed
-            analysis_error = '%s: %s' % (type(err).__name__, err)
-    text, mission_time = _verdict(folder)
-    return {'seed': seed, 'status': status, 'verdict': text, 'mission_time': mission_time,
-            'wall_s': round(wall, 1), 'analysis_error': analysis_error}
+    r = run_seed(dict(args, seed=str(seed)), folder, keep_bag=True, figures=True, verbose=verbose)
+    return {'seed': seed, 'status': r['status'], 'verdict': r['verdict'], 'mission_time': r['mission_time'],
+            'wall_s': r['wall_s'], 'analysis_error': r['analysis_error']}
 
 
 def analyse(bag, outdir):

@@ -70,9 +70,9 @@ class BagWriter(object):
     """An uncompressed v2.0 bag, byte-identical to what rosbag.Bag writes for raw, time-ordered
     messages with one connection per topic."""
 
-    def __init__(self, path, chunk_threshold=CHUNK_THRESHOLD):
+    def __init__(self, path, chunk_threshold=None):
         self.file = open(path, 'wb')
-        self.threshold = chunk_threshold
+        self.threshold = CHUNK_THRESHOLD if chunk_threshold is None else chunk_threshold
         self.connections = []          # by id
         self.chunks = []               # (pos, start (secs, nsecs), end, {conn id: count})
         self.chunk = None              # bytearray of the open chunk's records

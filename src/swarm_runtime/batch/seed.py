@@ -6,8 +6,8 @@ analysis builds its RunData from them (analysis.bagreader.run_from_records, the 
 ``outdir`` without writing and re-reading a bag. ``keep_bag`` also writes ``outdir/run.bag``
 (the same bytes as ``batch bag:=``); ``figures`` draws the PNGs. The run's arguments name
 ``outdir/run.bag`` either way, so the run (its parameters, its /scenario) is the one
-``batch bag:=outdir/run.bag`` makes: metrics.json equals that bag's ``analyse_bag`` output but
-for ``source`` (the folder here, the bag there).
+``batch bag:=outdir/run.bag`` makes: metrics.json equals that bag's ``analyse_bag`` output
+(``source`` is the bag's path with ``keep_bag``, the folder without).
 """
 import os
 import sys
@@ -35,7 +35,8 @@ def run_seed(args, outdir, keep_bag=False, figures=False, verbose=False, log_nam
     wall = time.monotonic() - wall
     metrics, error = None, None
     try:
-        metrics = analyse_records(run.recorder.records, outdir, figures=figures)
+        metrics = analyse_records(run.recorder.records, outdir, figures=figures,
+                                  source=os.path.abspath(bag if keep_bag else outdir))
     except Exception as err:   # the run's status stands; the caller says what failed
         error = '%s: %s' % (type(err).__name__, err)
     run.recorder.records = None
@@ -44,12 +45,13 @@ def run_seed(args, outdir, keep_bag=False, figures=False, verbose=False, log_nam
             'wall_s': round(wall, 1), 'analysis_error': error, 'metrics': metrics}
 
 
-def analyse_records(records, outdir, figures=False):
+def analyse_records(records, outdir, figures=False, source=None):
     """metrics.json (and report.md, and with ``figures`` the PNGs) in ``outdir`` from a
-    recorder's in-memory records; returns the metrics dict."""
+    recorder's in-memory records; returns the metrics dict. ``source``: metrics' ``source``
+    (default: ``outdir``)."""
     import logging
     logging.getLogger('matplotlib').setLevel(logging.WARNING)
     from analysis.bagreader import run_from_records
     from analysis.pipeline import analyse_run
-    run = run_from_records(records, source=os.path.abspath(outdir), name='run')
+    run = run_from_records(records, source=source or os.path.abspath(outdir), name='run')
     return analyse_run(run, outdir, draw_figures=figures)['metrics']
