@@ -55,7 +55,8 @@ a bag not on sim time (``time_origin`` = the bag start).
   latency_median, latency_p95, latency_max}} (metrics.state_delivery_by_band)
 * ``seed_metrics``: analysis.seedmetrics.compute (PageRank volatility, convergence, idle
   clumping, task vs auction time, duplicates) for the many-seed summary
-* ``nearest_neighbour_dt`` (s); ``figures``: {pagerank, task_utility, nearest_neighbour: file or
+* ``nearest_neighbour_dt`` (s); ``figures`` (null when analysed without figures): {pagerank,
+  task_utility, nearest_neighbour: file or
   null, trust: {agent: file}}
 """
 import json
@@ -63,7 +64,7 @@ import logging
 import math
 import os
 
-from analysis import derived, figures, metrics, seedmetrics
+from analysis import derived, metrics, seedmetrics
 from analysis.report import CONFIG_KEYS, LATE_START, render_report, thesis_check
 
 log = logging.getLogger('rosout')
@@ -194,10 +195,12 @@ def _state_delivery(run, scenario):
                                           _num(scenario.get('max_dist'), math.inf), fixed=fixed)
 
 
-def draw(series, outdir, config=None, xlabel=figures.TIME_LABEL, pagerank_floor=None, utility_cap=None):
+def draw(series, outdir, config=None, xlabel=None, pagerank_floor=None, utility_cap=None):
     """Write the PNGs into ``outdir``. Returns (files, plotted): file names (None when there was
     nothing to draw) and what each figure plotted, {label: (xs, ys)}."""
+    from analysis import figures   # matplotlib only where figures are drawn
     config = config or {}
+    xlabel = figures.TIME_LABEL if xlabel is None else xlabel
     files, plotted = {'trust': {}}, {'trust': {}}
 
     def num(v):
@@ -236,6 +239,7 @@ def analyse_run(run, outdir, dt=1.0, draw_figures=True, report=True):
     m, series = compute(run, dt)
     plotted = {}
     if draw_figures:
+        from analysis import figures
         figures.set_fault_marks(m['faults'])   # every time-series figure marks the faults
         m['figures'], plotted = draw(
             series, outdir, m['config'],
