@@ -55,7 +55,8 @@ a bag not on sim time (``time_origin`` = the bag start).
   latency_median, latency_p95, latency_max}} (metrics.state_delivery_by_band)
 * ``seed_metrics``: analysis.seedmetrics.compute (PageRank volatility, convergence, idle
   clumping, task vs auction time, duplicates) for the many-seed summary
-* ``nearest_neighbour_dt`` (s); ``figures``: {pagerank, task_utility, nearest_neighbour: file or
+* ``nearest_neighbour_dt`` (s); ``figures`` (null when analysed without figures): {pagerank,
+  task_utility, nearest_neighbour: file or
   null, trust: {agent: file}}
 """
 import json
@@ -63,7 +64,7 @@ import logging
 import math
 import os
 
-from analysis import derived, figures, metrics, seedmetrics
+from analysis import derived, metrics, seedmetrics
 from analysis.report import CONFIG_KEYS, LATE_START, render_report, thesis_check
 
 log = logging.getLogger('rosout')
@@ -194,10 +195,12 @@ def _state_delivery(run, scenario):
                                           _num(scenario.get('max_dist'), math.inf), fixed=fixed)
 
 
-def draw(series, outdir, config=None, xlabel=figures.TIME_LABEL, pagerank_floor=None, utility_cap=None):
+def draw(series, outdir, config=None, xlabel=None, pagerank_floor=None, utility_cap=None):
     """Write the PNGs into ``outdir``. Returns (files, plotted): file names (None when there was
     nothing to draw) and what each figure plotted, {label: (xs, ys)}."""
+    from analysis import figures   # matplotlib only where figures are drawn
     config = config or {}
+    xlabel = figures.TIME_LABEL if xlabel is None else xlabel
     files, plotted = {'trust': {}}, {'trust': {}}
 
     def num(v):
@@ -228,20 +231,28 @@ def draw(series, outdir, config=None, xlabel=figures.TIME_LABEL, pagerank_floor=
     return files, plotted
 
 
-def analyse_run(run, outdir, dt=1.0):
-    """Figures, report.md and metrics.json for a RunData; returns {'metrics', 'series', 'plotted'}."""
+def analyse_run(run, outdir, dt=1.0, draw_figures=True, report=True):
+    """Figures, report.md and metrics.json for a RunData (from a bag: ``analyse_bag``; from a
+    batch run's memory: ``swarm_runtime.batch.seed``); returns {'metrics', 'series', 'plotted'}.
+    Without ``draw_figures`` no PNG is drawn and ``figures`` is null."""
     os.makedirs(outdir, exist_ok=True)
     m, series = compute(run, dt)
-    figures.set_fault_marks(m['faults'])   # every time-series figure marks the faults
-    m['figures'], plotted = draw(
-        series, outdir, m['config'],
-        xlabel=figures.TIME_LABEL if not m['time_origin'] else figures.BAG_TIME_LABEL,
-        pagerank_floor=m['pagerank_reference']['floor'], utility_cap=m['task_utility_cap']['cap'])
+    plotted = {}
+    if draw_figures:
+        from analysis import figures
+        figures.set_fault_marks(m['faults'])   # every time-series figure marks the faults
+        m['figures'], plotted = draw(
+            series, outdir, m['config'],
+            xlabel=figures.TIME_LABEL if not m['time_origin'] else figures.BAG_TIME_LABEL,
+            pagerank_floor=m['pagerank_reference']['floor'], utility_cap=m['task_utility_cap']['cap'])
+    else:
+        m['figures'] = None
     m = _jsonable(m)
     with open(os.path.join(outdir, 'metrics.json'), 'w') as f:
         json.dump(m, f, indent=1, allow_nan=False)
-    with open(os.path.join(outdir, 'report.md'), 'w') as f:
-        f.write(render_report(m))
+    if report:
+        with open(os.path.join(outdir, 'report.md'), 'w') as f:
+            f.write(render_report(m))
     return {'metrics': m, 'series': series, 'plotted': plotted}
 
 

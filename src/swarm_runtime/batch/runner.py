@@ -58,11 +58,14 @@ class BatchRun(object):
     """``args``: scenario.launch arguments as text (every one: agents, channel, speed, seed,
     duration, bag, step, mission, time_limit). ``bag``: path to record to, or None.
     ``nodes``: [(namespace, node name)] to build instead of the launch's set; ``classes``:
-    {node name: class} instead of swarm_runtime.node_table (both for tests)."""
+    {node name: class} instead of swarm_runtime.node_table (both for tests). ``keep_records``:
+    the recorder also holds every message in memory (``recorder.records``), with or without a
+    bag, for an analysis without a bag (swarm_runtime.batch.seed)."""
 
     PROGRESS_PERIOD = 1.0    # sim s between /scenario/progress messages
 
-    def __init__(self, args, bag=None, screen=None, verbose=False, nodes=None, classes=None, log_file=None):
+    def __init__(self, args, bag=None, screen=None, verbose=False, nodes=None, classes=None, log_file=None,
+                 keep_records=False):
         self.args = dict(args)
         self.screen = screen if screen is not None else sys.stdout
         self.log_file = log_file
@@ -72,11 +75,12 @@ class BatchRun(object):
         self.classes = classes
         self.scheduler = Scheduler()
         self.recorder = None
-        if bag:
-            from swarm_runtime.batch.recorder import Recorder   # rosbag only when recording
-            self.recorder = Recorder(bag)
+        if bag or keep_records:
+            from swarm_runtime.batch.recorder import Recorder
+            self.recorder = Recorder(bag or None, keep=keep_records)
         self.bus = Bus(self.scheduler, self.recorder)
         self.contexts = []
+        self.config_keys = {}
         self.nodes = {}
         self.first_end = None       # (node name, code, reason) of the first node to end
         self.status = None
@@ -140,7 +144,10 @@ class BatchRun(object):
             return
         # a class given for a test says which config files it shares; the table knows the others'
         files = getattr(cls, 'SHARED_CONFIG', ()) if self.classes is not None else node_table.shared_config(ctx.name)
-        shared = runtime.config_keys(files)
+        files = tuple(files)
+        shared = self.config_keys.get(files)
+        if shared is None:   # one parse per set of files, not one per node
+            shared = self.config_keys[files] = runtime.config_keys(files)
         for key in runtime.unread_params(sorted(private), ctx.read_private, shared):
             ctx.logwarn('%s: parameter ~%s is set but no node reads it (misspelt?)', ctx.full_name, key)
 
