@@ -177,6 +177,8 @@ def _setting_text(key, value):
         return fmt(value)
     if key in ('recovery', 'auth'):
         return 'on' if _on(value) else 'off'
+    if key == 'overrides' and isinstance(value, dict):   # {key: value} since the clock records a mapping
+        return ', '.join('%s=%s' % (k, fmt(v)) for k, v in sorted(value.items())) or 'none'
     if key in ('faults', 'overrides'):
         return fmt(value) if value else 'none'
     if key == 'mode' and str(value).endswith('.yaml'):

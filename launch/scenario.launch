@@ -1,4 +1,6 @@
 <launch>
+  <!-- Every user argument has a default; "empty" ones are a space (read with .strip()), since
+       roslaunch (its ros-args listing) shows an arg whose default is "" as required. -->
   <!-- A whole scenario: N robots and BASE, the acoustic channel, the vehicle simulator, the
        simulated clock and, optionally, a bag of every topic. Ends by itself after `duration`
        sim seconds (the clock exits and is required). -->
@@ -7,20 +9,19 @@
   <arg name="speed" default="5" doc="sim-time speed factor, a number > 0; 1 = real time"/>
   <arg name="seed" default="0" doc="seed of the channel's loss draws, a whole number >= 0: the same seed drops the same packets"/>
   <arg name="duration" default="600" doc="sim seconds after which the clock ends the launch by itself; 0 = never"/>
-  <arg name="bag" default="" doc="record every topic to this file (relative to the current directory); empty = nothing is saved"/>
+  <arg name="bag" default=" " doc="record every topic to this file (relative to the current directory); empty = nothing is saved"/>
   <arg name="step" default="0.05" doc="sim seconds per clock tick, a number > 0; the clock ticks speed/step times per wall second"/>
   <arg name="mission" default="$(find adaptive_autonomy)/config/missions/default.yaml" doc="mission file (a task tree, format in src/task_allocation/mission.py), checked before sim time starts"/>
   <arg name="time_limit" default="0" doc="sim seconds after which the mission monitor ends the run, MISSION NOT VERIFIED unless verified by then; 0 = no limit"/>
-  <arg name="faults" default="" doc="fault file (YAML, format in src/swarm_main/world/faults.py: lost robots, blackouts, extra loss), checked at start-up; empty = no faults"/>
+  <arg name="faults" default=" " doc="fault file (YAML, format in src/swarm_main/world/faults.py: lost robots, blackouts, extra loss), checked at start-up; empty = no faults"/>
   <arg name="recovery" default="false" doc="owner liveness (true/false): an agent that hears no state of a task's owner for owner_timeout sim s releases its unfinished tasks; false = the thesis's behaviour"/>
   <arg name="mode" default="faithful" doc="faithful (the thesis), improved (the improved preset, config/improved.yaml: bid-ordered arbitration, makespan bids, all tasks released at once, faster rounds, continuous trust) or the path of a yaml in improved.yaml's format (to measure one option alone)"/>
   <arg name="view" default="false" doc="true: also run the visualizer (RViz markers on /view/markers; open RViz with make view); false: no view"/>
-  <arg name="codec" default="" doc="wire format of the channel: ros (ROS serialisation, the faithful packet sizes) or compact (swarm_main.channel.codec); empty = config/channel.yaml's (ros)"/>
-  <arg name="auth" default="" doc="authenticated frames, true/false: sequence number and 4-byte HMAC tag per frame (swarm_main.channel.auth); empty = config/channel.yaml's (false)"/>
-  <arg name="keys" default="" doc="key file (yaml: agent -> hex key) for auth:=true; empty = keys derived from the seed, written to keys.yaml next to the bag"/>
+  <arg name="codec" default=" " doc="wire format of the channel: ros (ROS serialisation, the faithful packet sizes) or compact (swarm_main.channel.codec); empty = config/channel.yaml's (ros)"/>
+  <arg name="auth" default=" " doc="authenticated frames, true/false: sequence number and 4-byte HMAC tag per frame (swarm_main.channel.auth); empty = config/channel.yaml's (false)"/>
+  <arg name="keys" default=" " doc="key file (yaml: agent -> hex key) for auth:=true; empty = keys derived from the seed, written to keys.yaml next to the bag"/>
   <arg name="layout" default="node" doc="processes: node (one rospy process per node) or agent (one per agent, running all its node classes; same topics, parameters and bags)"/>
   <arg name="channel_file" default="$(eval channel if channel.endswith('.yaml') else find('adaptive_autonomy') + '/config/channels/' + channel + '.yaml')"/>
-  <arg name="bag_path" value="$(eval bag if bag == '' or bag.startswith('/') else env('PWD') + '/' + bag)"/>
 
   <param name="/use_sim_time" value="true"/>
   <param name="/robot_count" value="$(arg agents)"/>
@@ -34,8 +35,9 @@
   <param name="/scenario/time_limit" value="$(arg time_limit)"/>
   <param name="/scenario/mode" value="$(arg mode)"/>
   <rosparam if="$(eval mode != 'faithful')" command="load" ns="/scenario/improved" file="$(eval mode if mode.endswith('.yaml') else find('adaptive_autonomy') + '/config/improved.yaml')"/>
-  <param name="/scenario/faults" value="$(eval faults if faults == '' or faults.startswith('/') else env('PWD') + '/' + faults)"/>
+  <param name="/scenario/faults" value="$(eval faults.strip() if faults.strip() == '' or faults.strip().startswith('/') else env('PWD') + '/' + faults.strip())"/>
   <param name="/scenario/recovery" value="$(arg recovery)"/>
+  <param name="/scenario/layout" value="$(arg layout)"/>
 
   <!-- The global nodes and their config files (generated from swarm_runtime.node_table); the
        visualizer (the live view) is an observer: not in config/nodes.yaml, so sim time never
@@ -61,13 +63,13 @@
   <param name="/clock/speed" value="$(arg speed)"/>
   <param name="/clock/step" value="$(arg step)"/>
   <param name="/clock/duration" value="$(arg duration)"/>
-  <rosparam param="/clock/wait_for_registered" subst_value="true">$(eval "['/record']" if bag != '' else "[]")</rosparam>
+  <rosparam param="/clock/wait_for_registered" subst_value="true">$(eval "['/record']" if bag.strip() != '' else "[]")</rosparam>
   <rosparam command="load" ns="/globalsync" file="$(arg channel_file)"/>
   <param name="/globalsync/seed" value="$(arg seed)"/>
-  <param if="$(eval codec != '')" name="/globalsync/codec" value="$(arg codec)"/>
-  <param if="$(eval auth != '')" name="/globalsync/auth" value="$(arg auth)"/>
-  <param name="/globalsync/keys" value="$(eval keys if keys == '' or keys.startswith('/') else env('PWD') + '/' + keys)"/>
-  <param name="/globalsync/output" value="$(arg bag_path)"/>
+  <param if="$(eval codec.strip() != '')" name="/globalsync/codec" value="$(eval codec.strip())"/>
+  <param if="$(eval auth.strip() != '')" name="/globalsync/auth" value="$(eval auth.strip())"/>
+  <param name="/globalsync/keys" value="$(eval keys.strip() if keys.strip() == '' or keys.strip().startswith('/') else env('PWD') + '/' + keys.strip())"/>
+  <param name="/globalsync/output" value="$(eval bag.strip() if bag.strip() == '' or bag.strip().startswith('/') else env('PWD') + '/' + bag.strip())"/>
 
   <include file="$(find adaptive_autonomy)/launch/robots.launch">
     <arg name="n" value="$(arg agents)"/>
@@ -81,6 +83,6 @@
 
   <!-- rosbag record -a, started once every node is ready so that it finds every topic at once
        (scripts/record_when_ready says why); the clock waits until it records them all. -->
-  <node if="$(eval bag != '')" pkg="adaptive_autonomy" type="record_when_ready" name="record"
-        args="-a -O $(arg bag_path)" output="log"/>
+  <node if="$(eval bag.strip() != '')" pkg="adaptive_autonomy" type="record_when_ready" name="record"
+        args="$(eval '-a -O ' + (bag.strip() if bag.strip() == '' or bag.strip().startswith('/') else env('PWD') + '/' + bag.strip()))" output="log"/>
 </launch>

@@ -9,7 +9,8 @@ so the programs (swarm_runtime.programs), the Makefile and the batch runner shar
 
 The launch file is the single source of the arguments' names, defaults and meanings: every
 `<arg name default doc>` with a `doc=` is a user argument (spec_from_launch); args without a doc
-(`channel_file`, `bag_path`) are internal. CHECKS below adds the type and range of each.
+(`channel_file`) are internal; a default of blanks (the launch's "empty", so that roslaunch
+--ros-args lists the argument as optional) is ''. CHECKS below adds the type and range of each.
 
     spec = spec_from_launch()                      # launch/scenario.launch of this package
     values = parse(['agents:=3', 'speed:=5'], spec)  # every argument, typed; ArgError if bad
@@ -84,7 +85,7 @@ def spec_from_launch(path=LAUNCH, package_dir=None):
         doc = el.get('doc')
         if doc is None or el.get('value') is not None:
             continue
-        default = (el.get('default') or '').replace('$(find adaptive_autonomy)', package_dir)
+        default = (el.get('default') or '').strip().replace('$(find adaptive_autonomy)', package_dir)
         spec[el.get('name')] = Arg(el.get('name'), default, doc)
     return spec
 

@@ -150,7 +150,8 @@ class _Publisher(object):
         try:
             self.pub.publish(msg)
         except rospy.ROSException:
-            if not rospy.is_shutdown():
+            # is_shutdown() turns true only after the hooks that close the topics have run
+            if not (rospy.is_shutdown() or rospy.core.is_shutdown_requested()):
                 raise
 
 

@@ -50,8 +50,22 @@ def scenario_description(get, robots):
         'runtime': get('/scenario/runtime', 'live'),
         'bid_period': get('/biddingstate/bid_period', None),
         'auction_period': get('/biddingstate/auction_period', None),
-        'overrides': get('/scenario/overrides', ''),
+        'overrides': overrides_dict(get('/scenario/overrides', '')),
+        # what ran beyond the channel (analysis/report.py's what-ran table)
+        'mode': get('/scenario/mode', 'faithful'), 'options': get('/scenario/improved', None),
+        'recovery': get('/scenario/recovery', False), 'faults': get('/scenario/faults', ''),
+        'codec': get('/globalsync/codec', None), 'auth': get('/globalsync/auth', None),
+        'layout': get('/scenario/layout', None), 'time_limit': get('/scenario/time_limit', None),
     }, default_flow_style=False)
+
+
+def overrides_dict(text):
+    """The batch runner's set:= overrides as recorded in /scenario/overrides ('KEY=VALUE,...',
+    each key as matched) -> {key: value text}; {} for none."""
+    if isinstance(text, dict):
+        return text
+    pairs = (part.partition('=') for part in str(text or '').split(',') if part.strip())
+    return {key.strip(): value.strip() for key, _, value in pairs}
 
 
 def progress_line(now, real_time_factor, mission=''):

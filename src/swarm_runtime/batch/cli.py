@@ -30,6 +30,7 @@ differ between two runs; the channel's draws and the senders' jitter follow ``se
 """
 import json
 import os
+import signal
 import sys
 import time
 
@@ -125,9 +126,29 @@ def parse(argv):
     return args, options
 
 
+_running = []   # the BatchRun in its event loop in this process, for on_signal
+
+
+def on_signal(_sig, _frame):
+    """SIGINT and SIGTERM: a run in its loop stops after the current event (its bag is closed
+    whole) and run_one raises KeyboardInterrupt; anywhere else KeyboardInterrupt at once."""
+    if _running and _running[-1].wall_start is not None:
+        _running[-1].interrupt()
+    else:
+        raise KeyboardInterrupt
+
+
 def run_one(args, bag=None, screen=None, verbose=False, log=None):
-    from swarm_runtime.batch.runner import BatchRun
-    return BatchRun(args, bag=bag, screen=screen, verbose=verbose, log_file=log).run()
+    """One run's status; KeyboardInterrupt if a signal stopped it (its bag is closed)."""
+    from swarm_runtime.batch.runner import BatchRun, Interrupted
+    run = BatchRun(args, bag=bag, screen=screen, verbose=verbose, log_file=log)
+    _running.append(run)
+    try:
+        return run.run()
+    except Interrupted:
+        raise KeyboardInterrupt
+    finally:
+        _running.remove(run)
 
 
 def _verdict(outdir):
@@ -152,11 +173,13 @@ def seed_job(job):
         sys.stderr = quiet     # every line is in run.log; the console gets one line per seed
         try:
             status = run_one(args, bag=bag, screen=quiet, verbose=verbose, log=log)
+        except KeyboardInterrupt:   # the bag is closed; nothing analysed
+            status = 130
         finally:
             sys.stderr = stderr
     wall = time.monotonic() - wall
     analysis_error = None
-    if os.path.isfile(bag):
+    if os.path.isfile(bag) and status != 130:
         try:
             analyse(bag, folder)
         except Exception as err:   # the run's status stands; the summary says what failed
@@ -188,6 +211,7 @@ def run_seeds(args, options, screen=sys.stdout):
     else:
         pool = multiprocessing.get_context('fork').Pool(n, maxtasksperchild=1)
         iterator = pool.imap_unordered(seed_job, jobs)
+    interrupted = False
     try:
         for r in iterator:
             results.append(r)
@@ -195,13 +219,22 @@ def run_seeds(args, options, screen=sys.stdout):
                          % (r['seed'], r['status'], r['verdict'] or 'no verdict', r['wall_s'],
                             '; analysis failed: ' + r['analysis_error'] if r['analysis_error'] else ''))
             screen.flush()
+            if r['status'] == 130:
+                raise KeyboardInterrupt
+    except KeyboardInterrupt:
+        interrupted = True
     finally:
         if pool is not None:
-            pool.close()
+            # the workers got the Ctrl-C too (or get SIGTERM here): each closes its bag and ends
+            (pool.terminate if interrupted else pool.close)()
             pool.join()
     results.sort(key=lambda r: r['seed'])
     with open(os.path.join(out, 'seeds.json'), 'w') as f:
-        json.dump({'args': args, 'seeds': results}, f, indent=1, sort_keys=True)
+        json.dump({'args': args, 'seeds': results, 'interrupted': interrupted}, f, indent=1, sort_keys=True)
+    if interrupted:
+        screen.write('batch: status 130, interrupted after %d of %d seed(s); bags in %s\n'
+                     % (sum(1 for r in results if r['status'] != 130), len(jobs), out))
+        return 130
     status = max(r['status'] for r in results)
     if status == 0 and any(r['analysis_error'] for r in results):
         status = 4
@@ -219,36 +252,43 @@ def pin_hash_seed(argv):
 
 
 def main(argv=None):
+    """The batch command line; returns the exit status (module docstring). Ctrl-C or SIGTERM at
+    any point: 130 and one line naming the bag (closed whole: see on_signal)."""
     argv = list(sys.argv if argv is None else argv)
     if any(a in ('-h', '--help') for a in argv[1:]):
         sys.stdout.write(__doc__)
         return 0
     pin_hash_seed(argv)
-    rest, log_path, screen = [], None, False
-    tokens = iter(argv[1:])
-    for token in tokens:
-        if token == '--log':
-            log_path = next(tokens, '')
-        elif token == '--screen':
-            screen = True
-        else:
-            rest.append(token)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, on_signal)
+    bag = ''
     try:
-        if log_path == '':
-            raise UsageError('--log: needs a file name')
-        args, options = parse(rest)
-    except UsageError as err:
-        sys.stderr.write('%s\n' % err)
-        return 2
-    options['verbose'] = options['verbose'] or screen
-    from swarm_runtime.launch_args import end_warning
-    warning = end_warning(args)
-    if warning:
-        sys.stderr.write('batch: %s\n' % warning)
-    try:
+        rest, log_path, screen = [], None, False
+        tokens = iter(argv[1:])
+        for token in tokens:
+            if token == '--log':
+                log_path = next(tokens, '')
+            elif token == '--screen':
+                screen = True
+            else:
+                rest.append(token)
+        try:
+            if log_path == '':
+                raise UsageError('--log: needs a file name')
+            args, options = parse(rest)
+        except UsageError as err:
+            sys.stderr.write('%s\n' % err)
+            return 2
+        bag = args.get('bag') or ''
+        options['verbose'] = options['verbose'] or screen
+        from swarm_runtime.launch_args import end_warning
+        warning = end_warning(args)
+        if warning:
+            sys.stderr.write('batch: %s\n' % warning)
         return _run(args, options, log_path)
-    except KeyboardInterrupt:   # the bag is closed on the way out (BatchRun.run)
-        sys.stderr.write('batch: interrupted\n')
+    except KeyboardInterrupt:   # a run's bag is closed on the way out (BatchRun.run)
+        sys.stderr.write('batch: status 130, interrupted; %s\n' % (
+            'bag %s (closed)' % bag if bag and os.path.isfile(bag) else 'nothing saved'))
         return 130
 
 

@@ -126,6 +126,7 @@ def scenario_tree(args, package_dir=PACKAGE_DIR):
     tree.set('/scenario/faults', os.path.abspath(faults) if faults else '')
     tree.set('/scenario/recovery', convert_value(str(args.get('recovery', 'false'))))
     tree.set('/scenario/runtime', 'batch')   # the report says so; speed and step have no effect
+    tree.set('/scenario/layout', conv.get('layout', 'node'))   # as the args say (batch runs no processes)
     tree.set('/scenario/mode', conv.get('mode', 'faithful'))
     mode = str(args.get('mode', 'faithful'))
     if mode != 'faithful':      # the improved preset or one option's overlay (swarm_runtime.options)

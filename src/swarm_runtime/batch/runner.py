@@ -54,6 +54,11 @@ def duration_status(clock_node):
     return end_status() if end_status is not None else 1
 
 
+class Interrupted(Exception):
+    """Ctrl-C or SIGTERM reached a run (``BatchRun.interrupt``): the loop stopped between two
+    events, the bag is closed, no shutdown hook ran (no verdict: the mission did not end)."""
+
+
 class BatchRun(object):
     """``args``: scenario.launch arguments as text (every one: agents, channel, speed, seed,
     duration, bag, step, mission, time_limit). ``bag``: path to record to, or None.
@@ -88,6 +93,7 @@ class BatchRun(object):
         self.last_screen_progress = None
         duration = float(self.args.get('duration') or 0)
         self.duration = duration if duration > 0 else None
+        self.interrupted = False
 
     # -- building -------------------------------------------------------------------------
     def node_class(self, name):
@@ -173,9 +179,18 @@ class BatchRun(object):
                 self.recorder.close()
         return self.status
 
+    def interrupt(self):
+        """From a signal handler: stop after the current event (a bag write is never cut)."""
+        self.interrupted = True
+        self.scheduler.stop()
+
     def loop(self):
         try:
             self.scheduler.run(until=self.duration)
+            if self.interrupted:
+                raise Interrupted()
+        except Interrupted:
+            raise
         except EventStorm as err:
             self.fail(3, 'batch: %s (last callback: %s)' % (err, self.bus.current.full_name))
         except Exception:
@@ -264,4 +279,4 @@ class BatchRun(object):
         self.recorder.write('/rosout_agg', Log, serialize(msg), now, '/rosout', False)
 
 
-__all__ = ['BatchRun', 'exit_status', 'duration_status', 'DEBUG', 'INFO', 'WARN', 'ERROR', 'FATAL']
+__all__ = ['BatchRun', 'Interrupted', 'exit_status', 'duration_status', 'DEBUG', 'INFO', 'WARN', 'ERROR', 'FATAL']

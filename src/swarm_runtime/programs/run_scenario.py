@@ -87,19 +87,40 @@ def node_name(process_name):
 
 
 class Outcome(object):
-    """How the scenario ended: the first node to die (that death stopped the launch), Ctrl-C."""
+    """How the scenario ended: the first node to die (that death stopped the launch), Ctrl-C or
+    SIGTERM (``interrupted``: the signal, noted by ``watch_signals`` the moment it arrives, not
+    when the main thread gets to it: roslaunch's handler first stops every node, which takes
+    seconds, and those deaths must not read as the run's end)."""
 
     def __init__(self):
         self.first = None
         self.interrupted = False
+        self.verdict_first = False   # a normal end (the verdict) came before the interrupt
         self.end_time = None
         self.ended = threading.Event()
+        self.lock = threading.Lock()
+        self.raise_on_signal = True   # until the launch is down: then a signal only marks
 
     def process_died(self, name, exit_code):
-        if self.first is None:
-            self.first = (name, exit_code)
-            self.end_time = time.monotonic()
+        with self.lock:
+            if self.first is None and not self.interrupted:
+                self.first = (name, exit_code)
+                self.end_time = time.monotonic()
+                self.ended.set()
+
+    def interrupt(self):
+        with self.lock:
+            if self.interrupted:
+                return
+            self.interrupted = True
+            self.verdict_first = self.first is not None and self.normal_end()
+            if self.end_time is None:
+                self.end_time = time.monotonic()
             self.ended.set()
+
+    def was_interrupted(self):
+        """Interrupted before the run had ended by itself."""
+        return self.interrupted and not self.verdict_first
 
     def dead_node(self):
         return node_name(self.first[0]) if self.first else '(none)'
@@ -111,12 +132,43 @@ class Outcome(object):
         return code in NORMAL_END.get(role(node_name(name)), ())
 
     def status(self):
+        if self.was_interrupted():
+            return 130
         if self.first is None:   # no node ended it: no verdict, so not 0
-            return 130 if self.interrupted else 1
+            return 1
         name, code = self.first
         if self.normal_end():
             return code
         return 2 if code == 2 else 3
+
+
+INTERRUPTS = (signal.SIGINT, signal.SIGTERM)
+
+
+def watch_signals(outcome):
+    """SIGINT and SIGTERM: ``outcome.interrupt()`` at once (a thread reads the signal wake-up
+    pipe, which the interpreter writes as the signal arrives), and in the main thread
+    KeyboardInterrupt, which stops a launch still starting (roslaunch's own handler, once
+    installed, runs first, stops the nodes and swallows it)."""
+    read_end, write_end = os.pipe()
+    os.set_blocking(write_end, False)
+
+    def read():
+        while True:
+            data = os.read(read_end, 64)
+            if not data:
+                return
+            if any(b in INTERRUPTS for b in data):
+                outcome.interrupt()
+    threading.Thread(target=read, daemon=True).start()
+    signal.set_wakeup_fd(write_end, warn_on_full_buffer=False)
+
+    def handler(_sig, _frame):
+        outcome.interrupt()
+        if outcome.raise_on_signal:
+            raise KeyboardInterrupt
+    for sig in INTERRUPTS:
+        signal.signal(sig, handler)
 
 
 class Console(object):
@@ -177,6 +229,8 @@ class Console(object):
         message = PREFIX.sub('', ANSI.sub('', line))
         # The clock ticks on until the monitor has exited and roslaunch has stopped it: no
         # progress after the verdict or the end.
+        if self.outcome.was_interrupted():   # the nodes are being stopped: no verdict, no progress
+            return
         if PROGRESS.match(message) and not (self.outcome.ended.is_set() or self.verdict):
             self.started = self.started or 'nodes ready' in message
             self.term_out.write(message + '\n')
@@ -188,6 +242,8 @@ class Console(object):
         # The teardown of ~60 processes is noise, not news: nothing after a normal end; after a
         # death, what was written within 1 s of it (the pipe may lag) and the dead node's lines.
         line = ANSI.sub('', line)
+        if self.outcome.was_interrupted():   # what the stopped nodes say (a Fatal Python error...)
+            return
         if self.outcome.ended.is_set() and (
                 self.outcome.normal_end() or (time.monotonic() - self.outcome.end_time > 1.0
                                               and self.outcome.dead_node() + ':' not in line)):
@@ -319,8 +375,17 @@ def bad_parameter(values, given, spec):
 
 def main(argv=None):
     """run_scenario's command line (``argv``: the arguments, default sys.argv[1:]); returns the
-    exit status (module docstring)."""
-    argv = sys.argv[1:] if argv is None else list(argv)
+    exit status (module docstring). Ctrl-C or SIGTERM at any point: 130, with one closing line."""
+    outcome = Outcome()
+    watch_signals(outcome)
+    try:
+        return _main(sys.argv[1:] if argv is None else list(argv), outcome)
+    except KeyboardInterrupt:   # before the launch began (its closing line is _main's)
+        sys.stderr.write('run_scenario: status 130, interrupted before the launch; nothing saved\n')
+        return 130
+
+
+def _main(argv, outcome):
     try:
         opts, rest = options(argv)
         spec = scenario_args.spec_from_launch()
@@ -360,14 +425,6 @@ def main(argv=None):
     log_path = os.path.abspath(opts['log']) if opts['log'] else \
         os.path.join(rospkg.get_log_dir(), uuid, 'console.log')
     os.makedirs(os.path.dirname(log_path), exist_ok=True)
-    outcome = Outcome()
-
-    def interrupted(_sig, _frame):
-        outcome.interrupted = True
-        outcome.end_time = time.monotonic()
-        outcome.ended.set()
-    # roslaunch chains its own SIGINT handler to this one.
-    signal.signal(signal.SIGINT, interrupted)
 
     with open(log_path, 'w', buffering=1) as log:
         console = Console(log, outcome, opts['screen'])
@@ -386,14 +443,28 @@ def main(argv=None):
                 uuid, [(launch_file, scenario_args.to_argv(values, given))], port=port,
                 process_listeners=[outcome], force_required=False, show_summary=False)
             try:
+                # roslaunch chains its SIGINT/SIGTERM handler to watch_signals' (and swallows
+                # its KeyboardInterrupt); before it is installed, that KeyboardInterrupt ends start()
                 parent.start()
                 parent.spin()
+            except KeyboardInterrupt:
+                pass
             finally:
-                parent.shutdown()
+                while True:
+                    try:
+                        parent.shutdown()   # waits for every node (the recorder closes the bag)
+                        break
+                    except KeyboardInterrupt:   # a second Ctrl-C: the nodes are being stopped already
+                        continue
         except roslaunch.core.RLException as err:
-            code = 2
-            error = ' '.join(str(err).split())
+            # e.g. 'cannot add process ... after process monitor has been shut down' (Ctrl-C)
+            if not outcome.was_interrupted():
+                code = 2
+                error = ' '.join(str(err).split())
+        except KeyboardInterrupt:   # before roslaunch's handlers were in place: nothing started
+            pass
         finally:
+            outcome.raise_on_signal = False
             console.release()
         if code == 2:
             console.say('run_scenario: %s' % error, err=True)

@@ -7,9 +7,11 @@ arrived, the mission is verified: it logs the summary (unfinished tasks, mission
 publishes the verdict line latched on mission_status, waits ~linger sim seconds so that a
 recorder has it, and exits 0; it is required in the launch, so this ends the scenario. At
 ~time_limit sim seconds (0 = none) it does the same with MISSION NOT VERIFIED and exits 1. If the
-scenario ends first (the clock's duration), it logs the summary and publishes the verdict on the
-way down; the run's status is then the clock's, which follows this node's latched verdict (1
-unless MISSION VERIFIED had reached it). With ~exit_on_verdict false it stays up after the
+scenario ends first at the clock's /clock/duration, it logs the summary and publishes the verdict
+on the way down; the run's status is then the clock's, which follows this node's latched verdict
+(1 unless MISSION VERIFIED had reached it). Stopped earlier from outside (Ctrl-C, SIGTERM,
+another node's death) it logs one line with the progress and publishes no verdict: the mission
+did not end. With ~exit_on_verdict false it stays up after the
 verdict (for rostest).
 
 Subscribes: in/taskstatus (adaptive_autonomy/TaskStatus; completions of unknown tasks or from
@@ -55,6 +57,8 @@ class Monitor(object):
         self.progress_period = ctx.param('~progress_period', low=0.0, low_open=True)
         self.linger = ctx.param('~linger', low=0.0)
         self.exit_on_verdict = ctx.param('~exit_on_verdict', kind=bool)
+        # Read now: at shutdown the master may be gone (a Ctrl-C reaches every process).
+        self.duration = check('/clock/duration', ctx.raw_param('/clock/duration', 0.0), float, low=0.0)
         self.core = MissionMonitor(tree, start_time=0.0)
         self.drops = DropCounter(ctx)
         self.verdict = None
@@ -69,6 +73,11 @@ class Monitor(object):
                           lambda msg, robot=robot: self.on_done(robot, msg), queue_size=20, required=False)
         ctx.timer(1.0, self.on_timer)
         ctx.on_shutdown(self.on_shutdown)
+
+    def at_duration(self, now):
+        """Is the scenario ending at the clock's ~duration? (The batch runtime stops at the last
+        event before it, within a channel tick; 1 s sim of slack.)"""
+        return self.duration > 0 and now >= self.duration - 1.0
 
     def on_status(self, msg):
         if msg.status != COMPLETED:
@@ -127,8 +136,13 @@ class Monitor(object):
             self.ctx.shutdown(code, self.verdict)
 
     def on_shutdown(self):
-        if self.verdict is None:
-            now = self.ctx.now()
+        now = self.ctx.now()
+        if self.verdict is None and not self.at_duration(now):
+            # Ctrl-C, SIGTERM or another node's death: the mission did not end, so no verdict
+            done, total, _ = self.core.progress()
+            self.ctx.loginfo('monitor: stopped at sim %.1f s before a verdict (%d/%d tasks done at BASE)',
+                             now, done, total)
+        elif self.verdict is None:
             self.verdict = self.core.verdict(now)
             for line in self.core.summary(now).splitlines():
                 self.ctx.loginfo('monitor: %s', line)

@@ -96,7 +96,11 @@ def test_the_report_and_metrics_say_what_ran(runs, kind):
     assert ran['mission file'] == '%s (mission small, 4 simple tasks)' % SMALL
     cfg = m['config']
     assert set(report.CONFIG_KEYS) <= set(cfg) and all(cfg[k] is None for k in cfg['not_recorded'])
-    assert cfg['runtime'] == 'batch' and cfg['overrides'] == '' and cfg['simple_tasks'] == 4
+    assert cfg['runtime'] == 'batch' and cfg['overrides'] == {} and cfg['simple_tasks'] == 4
+    # the clock records what ran (swarm_main.nodes.clock.scenario_description): nothing is missing
+    assert cfg['not_recorded'] == [] and cfg['mode'] == 'faithful' and cfg['layout'] == 'node'
+    assert cfg['recovery'] is False and cfg['codec'] == 'ros' and cfg['auth'] is False
+    assert ran['mode'] == 'faithful' and ran['recovery'] == 'off' and ran['codec'] == 'ros' and ran['auth'] == 'off'
     # a setting /scenario does not carry shows as not recorded, never as a default
     for key, setting in (('mode', 'mode'), ('codec', 'codec'), ('auth', 'auth')):
         assert (ran[setting] == report.NOT_RECORDED) == (key in cfg['not_recorded'])
@@ -107,6 +111,25 @@ def test_the_report_and_metrics_say_what_ran(runs, kind):
     if kind == 'faults':
         assert 'lose robot1 from 15 s' in ran['faults'] and 'with faults' in lines[0]
         assert any('fault' in w for w in th['why_not'])
+
+
+def test_an_improved_run_with_overrides_records_them(tmp_path):
+    """mode:=improved, set:= and layout:=agent reach /scenario, metrics.json and report.md."""
+    bag = str(tmp_path / 'run.bag')
+    proc = subprocess.run(['/usr/bin/python3', BATCH, 'agents:=3', 'seed:=0', 'duration:=0', 'channel:=test1',
+                           'time_limit:=3000', 'mission:=%s' % SMALL, 'bag:=%s' % bag, 'mode:=improved',
+                           'layout:=agent', 'set:=/globalsync/max_queue=10'],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True,
+                          timeout=300, cwd=REPO)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    m = pipeline.analyse_bag(bag, str(tmp_path / 'out'))['metrics']
+    cfg = m['config']
+    assert cfg['mode'] == 'improved' and cfg['options'] and cfg['layout'] == 'agent'
+    assert cfg['overrides'] == {'/globalsync/max_queue': '10'} and cfg['max_queue'] == 10
+    text = (tmp_path / 'out' / 'report.md').read_text()
+    ran = {r['setting']: r['value'] for r in table(text, 'setting')[1]}
+    assert ran['mode'].startswith('improved; options: ') and ran['overrides (set:=)'] == '/globalsync/max_queue=10'
+    assert 'mode improved' in text.splitlines()[0]
 
 
 def test_a_thesis_test_is_compared_and_any_other_run_says_why_not():

@@ -81,6 +81,8 @@ def test_agent_layout_has_the_node_layouts_parameters_key_for_key():
     argv = ['agents:=2', 'mode:=improved', 'channel:=test4']
     node_params, node_nodes = launch_config(argv)
     agent_params, agent_nodes = launch_config(argv + ['layout:=agent'])
+    # the layout itself is recorded (/scenario/layout, for the report); every other key is equal
+    assert node_params.pop('/scenario/layout') == 'node' and agent_params.pop('/scenario/layout') == 'agent'
     assert agent_params == node_params
     nodes = config_nodes()
     robots = ['robot%d' % i for i in range(1, int(argv[0].split(':=')[1]) + 1)]

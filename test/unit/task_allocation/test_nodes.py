@@ -184,8 +184,19 @@ def test_monitor_ends_not_verified_with_1_at_the_time_limit():
     assert ctx.published('/scenario/mission_progress')[-1].data == '1/4 tasks done at BASE'
 
 
-def test_monitor_publishes_the_verdict_when_the_run_ends_first():
-    ctx, _ = make('monitor', agent='BASE')
+def test_monitor_publishes_the_verdict_when_the_clock_reaches_duration_first():
+    ctx, _ = make('monitor', agent='BASE', params={'/clock/duration': 5.0})
     ctx.advance(5.0)
     ctx.end()
     assert ctx.published('mission_status')[-1].data.startswith('MISSION NOT VERIFIED')
+
+
+@pytest.mark.parametrize('duration', [0.0, 600.0])
+def test_monitor_stopped_before_duration_publishes_no_verdict(duration):
+    """Ctrl-C, SIGTERM or another node's death: the mission did not end, so no verdict."""
+    ctx, _ = make('monitor', agent='BASE', params={'/clock/duration': duration})
+    ctx.advance(5.0)
+    ctx.end()
+    assert ctx.published('mission_status') == []
+    assert any('stopped at sim 5.0 s before a verdict' in line
+               for _, line in ctx.logs), ctx.logs
