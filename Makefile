@@ -17,17 +17,32 @@ RUNTIME ?= live
 # RECOVERY=true: owner liveness releases a lost robot's tasks, default false (thesis)
 FAULTS ?=
 RECOVERY ?= false
+# MODE: faithful, improved or an options yaml; VIEW=true: RViz markers (live); LAYOUT: node or agent
+# processes (live); CODEC ros/compact, AUTH true/false (empty: config/channel.yaml's); SET: the batch
+# runner's set:= overrides (KEY=VALUE,...; RUNTIME=batch only: run_scenario has no set:=)
+MODE ?= faithful
+VIEW ?= false
+LAYOUT ?= node
+CODEC ?=
+AUTH ?=
+SET ?=
+WIRE_ARGS = $(if $(CODEC),codec:=$(CODEC)) $(if $(AUTH),auth:=$(AUTH)) $(if $(SET),set:=$(SET))
 SCENARIO_ARGS = duration:=0 agents:=$(AGENTS) seed:=$(SEED) speed:=$(SPEED) mission:=$(MISSION) time_limit:=$(TIME_LIMIT) \
-  $(if $(FAULTS),faults:=$(abspath $(FAULTS))) recovery:=$(RECOVERY)
+  $(if $(FAULTS),faults:=$(abspath $(FAULTS))) recovery:=$(RECOVERY) mode:=$(MODE) view:=$(VIEW) layout:=$(LAYOUT) $(WIRE_ARGS)
 
 # The variables above are checked before anything is set up or run (swarm_runtime.launch_args, by
 # path: its --make checks need no workspace): a bad one stops make with one line naming it (make's
 # $(error), status 2). What needs the workspace (a fault file's entries against the roster) is
 # checked by scripts/experiment, after the workspace is sourced, before anything runs.
+# A variable given on the command line that this Makefile does not use (`make run AGENT=5`) is an
+# error too, with a "did you mean" (make's own variables are not flagged).
 ifneq ($(filter all run reproduce,$(or $(MAKECMDGOALS),all)),)
+CHECK_RUNTIME = $(if $(filter reproduce,$(MAKECMDGOALS)),$(if $(filter 1,$(LIVE)),live,batch),$(RUNTIME))
+COMMAND_LINE_VARIABLES := $(foreach v,$(.VARIABLES),$(if $(filter command line,$(origin $(v))),'$(v)=$($(v))'))
 VARIABLE_ERROR := $(shell /usr/bin/python3 src/swarm_runtime/launch_args.py --make 'TEST=$(TEST)' 'AGENTS=$(AGENTS)' \
-  'SEED=$(SEED)' 'SPEED=$(SPEED)' 'MISSION=$(MISSION)' 'TIME_LIMIT=$(TIME_LIMIT)' 'RUNTIME=$(RUNTIME)' \
-  'FAULTS=$(FAULTS)' 'RECOVERY=$(RECOVERY)')
+  'SEED=$(SEED)' 'SPEED=$(SPEED)' 'MISSION=$(MISSION)' 'TIME_LIMIT=$(TIME_LIMIT)' 'RUNTIME=$(CHECK_RUNTIME)' \
+  'FAULTS=$(FAULTS)' 'RECOVERY=$(RECOVERY)' 'MODE=$(MODE)' 'VIEW=$(VIEW)' 'LAYOUT=$(LAYOUT)' 'CODEC=$(CODEC)' \
+  'AUTH=$(AUTH)' 'SET=$(SET)' --makefile $(firstword $(MAKEFILE_LIST)) $(COMMAND_LINE_VARIABLES))
 ifneq ($(VARIABLE_ERROR),)
 $(error $(VARIABLE_ERROR))
 endif
@@ -68,6 +83,7 @@ else
 	@source build/setup.bash && start=$$(date +%s) && for t in test1 test2 test3 test4; do \
 	  rm -rf results/$$t/seeds; \
 	  rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SEEDS) - 1)) out:=results/$$t/seeds $(BATCH_ARGS) \
+	    recovery:=$(RECOVERY) mode:=$(MODE) $(if $(FAULTS),faults:=$(abspath $(FAULTS))) $(WIRE_ARGS) \
 	    || echo "reproduce: $$t ended with status $$? (see results/$$t/seeds/seeds.json)"; \
 	done && rosrun adaptive_autonomy summarise_seeds results \
 	  && echo "reproduce: $(SEEDS) seeds x 4 tests in $$(( $$(date +%s) - start )) s wall; summary at results/summary.md"

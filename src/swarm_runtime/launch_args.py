@@ -298,16 +298,46 @@ def help_text(spec, title='Arguments (name:=value; default, meaning):'):
 # Make variables -> launch args, for the Makefile's check (`make run TEST=test9`).
 MAKE_VARIABLES = OrderedDict([('TEST', 'channel'), ('AGENTS', 'agents'), ('SEED', 'seed'),
                               ('SPEED', 'speed'), ('MISSION', 'mission'), ('TIME_LIMIT', 'time_limit'),
-                              ('FAULTS', 'faults'), ('RECOVERY', 'recovery')])
+                              ('FAULTS', 'faults'), ('RECOVERY', 'recovery'), ('MODE', 'mode'),
+                              ('VIEW', 'view'), ('LAYOUT', 'layout'), ('CODEC', 'codec'), ('AUTH', 'auth')])
 
 
 # Make variables that are not launch args, with their valid values.
 MAKE_CHOICES = {'RUNTIME': ('live', 'batch')}
 
+# Variables of make itself, never flagged as unknown when given on the command line.
+MAKE_OWN = ('MAKEFLAGS', 'MAKEOVERRIDES', 'MFLAGS', 'MAKELEVEL', 'MAKECMDGOALS', 'MAKEFILES', 'MAKE',
+            'GNUMAKEFLAGS', 'SHELL', 'VPATH', '.SHELLFLAGS', '.RECIPEPREFIX', '.DEFAULT_GOAL')
+
+
+def makefile_variables(path):
+    """The variables a Makefile assigns (``NAME ?= ...``, ``NAME := ...``, ``NAME = ...``)."""
+    import re
+    with open(path) as f:
+        return set(re.findall(r'^(?:export\s+|override\s+)?([A-Za-z_][A-Za-z0-9_]*)\s*(?:\?|:|\+|::)?=', f.read(), re.M))
+
+
+def check_command_line(names, known):
+    """'' if every variable given on make's command line (``names``) is one the Makefile uses
+    (``known``) or make's own; else the one line: ``AGENT=5: unknown variable; did you mean
+    AGENTS?`` (``names`` are ``NAME=value`` or ``NAME``)."""
+    known = set(known)
+    for item in names:
+        name, sep, value = item.partition('=')
+        if not name or name in known or name in MAKE_OWN:
+            continue
+        close = difflib.get_close_matches(name, sorted(known - set(MAKE_OWN)), n=1, cutoff=0.6)
+        return '%s: unknown variable%s' % (item if sep else name,
+                                           '; did you mean %s?' % close[0] if close else
+                                           '; the variables are listed in docs/running.md')
+    return ''
+
 
 def check_make(assignments, spec=None):
-    """Check `VAR=value` make variables; '' if fine, else the one-line message."""
+    """Check `VAR=value` make variables; '' if fine, else the one-line message. ``SET`` (the
+    batch runner's set:= overrides) needs ``RUNTIME=batch``: run_scenario has no set:=."""
     spec = spec or spec_from_launch()
+    given = dict(item.partition('=')[::2] for item in assignments)
     for item in assignments:
         var, _, text = item.partition('=')
         if var in MAKE_CHOICES and text not in MAKE_CHOICES[var]:
@@ -318,15 +348,27 @@ def check_make(assignments, spec=None):
             check_value(MAKE_VARIABLES[var], text, spec, '%s=%s' % (var, text))
         except ArgError as err:
             return str(err)
+    if given.get('SET') and given.get('RUNTIME', 'live') != 'batch':
+        return ('SET=%s: the live runtime (run_scenario) takes no set:= overrides; valid with '
+                'RUNTIME=batch (make reproduce: always batch unless LIVE=1)' % given['SET'])
     return ''
 
 
 if __name__ == '__main__':
     # The Makefile's check, before anything is set up (no workspace needed: only the ROS-free
     # checks of check_make; a fault file's entries are checked by the program it runs):
-    # python3 src/swarm_runtime/launch_args.py --make VAR=value ... prints the error line, if any.
+    # python3 src/swarm_runtime/launch_args.py --make VAR=value ... [--makefile PATH NAME=value ...]
+    # prints the error line, if any (after --makefile: the variables given on make's command line).
     if sys.argv[1:2] != ['--make']:
-        sys.exit('usage: launch_args.py --make VAR=value ...')
-    message = check_make(sys.argv[2:])
+        sys.exit('usage: launch_args.py --make VAR=value ... [--makefile PATH NAME=value ...]')
+    args = sys.argv[2:]
+    command_line = []
+    if '--makefile' in args:
+        at = args.index('--makefile')
+        args, makefile, command_line = args[:at], args[at + 1], args[at + 2:]
+        message = check_command_line(command_line, makefile_variables(makefile))
+    else:
+        message = ''
+    message = message or check_make(args)
     if message:
         print(message)

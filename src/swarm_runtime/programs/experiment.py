@@ -15,9 +15,11 @@ everything the nodes print is in OUT/run.log.
 Exit status: 0 MISSION VERIFIED, 1 not verified (time_limit, or duration reached without
 MISSION VERIFIED), 2 a bad argument, parameter or mission file (nothing run, nothing analysed),
 3 a node died, 4 the analysis failed or there was no bag to analyse, 130 interrupted. With 1,
-3 and 130 the bag, if any, is still analysed.
+3 and 130 the bag, if any, is still analysed. Ctrl-C or SIGTERM: the runner is told (it closes
+its bag and ends with 130) and the status is 130; one during the analysis stops it, also 130.
 """
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -32,6 +34,9 @@ def check(test, rest, runtime):
     """The one-line error for bad arguments, or ''."""
     if runtime not in RUNTIMES:
         return 'RUNTIME=%s: unknown value; valid: %s' % (runtime, ', '.join(RUNTIMES))
+    if runtime == 'batch':   # the batch runner's own arguments (set:=) are its to check
+        from swarm_runtime.batch.cli import split_args
+        rest = split_args(rest)[1]
     try:
         launch_args.parse(['channel:=%s' % test] + rest, load_faults=load_faults)
     except launch_args.ArgError as err:
@@ -58,7 +63,15 @@ def analyse(bag, out):
 
 def main(argv=None):
     """experiment's command line; returns the exit status (module docstring)."""
-    argv = sys.argv[1:] if argv is None else list(argv)
+    signal.signal(signal.SIGTERM, signal.default_int_handler)   # SIGTERM as Ctrl-C
+    try:
+        return _main(sys.argv[1:] if argv is None else list(argv))
+    except KeyboardInterrupt:
+        sys.stderr.write('experiment: status 130, interrupted\n')
+        return 130
+
+
+def _main(argv):
     if any(a in ('-h', '--help') for a in argv):
         sys.stdout.write(__doc__)
         return 0
@@ -83,14 +96,19 @@ def main(argv=None):
     start = time.monotonic()
     proc = subprocess.Popen(runner(runtime) + ['--log', os.path.join(out, 'run.log'),
                                                'channel:=%s' % test, 'bag:=%s' % bag] + rest, env=env)
+    interrupted = False
     while True:
         try:
             status = proc.wait()
             break
-        except KeyboardInterrupt:   # the runner got the Ctrl-C too: it closes its bag and ends
-            continue
+        except KeyboardInterrupt:
+            # Ctrl-C reaches the runner too, SIGTERM or a signal to this process alone does not:
+            # pass it on (a second one is harmless); the runner closes its bag and ends with 130
+            if not interrupted:
+                interrupted = True
+                proc.send_signal(signal.SIGINT)
     if status < 0:
-        status = 130 if status == -2 else 3
+        status = 130 if status in (-signal.SIGINT, -signal.SIGTERM) else 3
     print('experiment: scenario ended with status %d after %d s wall' % (status, time.monotonic() - start),
           flush=True)
     if status == 2:
@@ -102,7 +120,12 @@ def main(argv=None):
         sys.stderr.write('experiment: no bag at %s/run.bag, nothing to analyse; the run\'s output is in '
                          '%s/run.log\n' % (out, out))
         return 4 if status <= 1 else status
-    if not analyse(bag, out):
+    try:
+        analysed = analyse(bag, out)
+    except KeyboardInterrupt:
+        sys.stderr.write('experiment: status 130, interrupted during the analysis; bag %s\n' % bag)
+        return 130
+    if not analysed:
         sys.stderr.write('experiment: analysis failed\n')
         return 4 if status <= 1 else status
     print('experiment: report at %s' % os.path.join(out, 'report.md'))
