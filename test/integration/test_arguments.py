@@ -258,6 +258,18 @@ def test_interrupted_run_has_status_130():
     assert outcome.status() == 130
 
 
+def test_a_signal_before_the_verdict_is_130_and_after_it_keeps_the_verdict():
+    module = load_runner()
+    early = module.Outcome()
+    early.interrupt()                          # roslaunch then stops the nodes: their deaths do not count
+    early.process_died('BASE/monitor-47', 0)
+    assert early.status() == 130 and early.first is None
+    late = module.Outcome()
+    late.process_died('BASE/monitor-47', 0)    # MISSION VERIFIED ended the run first
+    late.interrupt()
+    assert late.status() == 0
+
+
 def test_a_launch_that_ends_without_any_node_ending_it_is_not_verified():
     assert load_runner().Outcome().status() == 1
 
