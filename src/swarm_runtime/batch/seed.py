@@ -23,6 +23,7 @@ def run_seed(args, outdir, keep_bag=False, figures=False, verbose=False, log_nam
     bag = os.path.join(outdir, 'run.bag')
     args = dict(args, bag=bag)
     wall = time.monotonic()
+    run = None
     with open(os.path.join(outdir, log_name), 'w') as log, open(os.devnull, 'w') as quiet:
         stderr = sys.stderr
         sys.stderr = quiet     # every line is in the log; the caller prints one line per seed
@@ -30,16 +31,19 @@ def run_seed(args, outdir, keep_bag=False, figures=False, verbose=False, log_nam
             run = BatchRun(args, bag=bag if keep_bag else None, screen=quiet, verbose=verbose,
                            log_file=log, keep_records=True)
             status = run.run()
+        except KeyboardInterrupt:   # the bag is closed; nothing analysed
+            status = 130
         finally:
             sys.stderr = stderr
     wall = time.monotonic() - wall
     metrics, error = None, None
-    try:
-        metrics = analyse_records(run.recorder.records, outdir, figures=figures,
-                                  source=os.path.abspath(bag if keep_bag else outdir))
-    except Exception as err:   # the run's status stands; the caller says what failed
-        error = '%s: %s' % (type(err).__name__, err)
-    run.recorder.records = None
+    if status != 130:
+        try:
+            metrics = analyse_records(run.recorder.records, outdir, figures=figures,
+                                      source=os.path.abspath(bag if keep_bag else outdir))
+        except Exception as err:   # the run's status stands; the caller says what failed
+            error = '%s: %s' % (type(err).__name__, err)
+        run.recorder.records = None
     verdict = (metrics or {}).get('verdict') or {}
     return {'status': status, 'verdict': verdict.get('text'), 'mission_time': verdict.get('time'),
             'wall_s': round(wall, 1), 'analysis_error': error, 'metrics': metrics}
