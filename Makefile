@@ -33,7 +33,7 @@ $(error $(VARIABLE_ERROR))
 endif
 endif
 
-.PHONY: all setup run reproduce sensitivity improved test test-fast lint bench clean view replay faults wire
+.PHONY: all setup run reproduce sensitivity improved test test-fast lint bench clean view replay faults wire fidelity
 all: run
 
 setup:
@@ -104,6 +104,14 @@ improved: setup
 	@source build/setup.bash && SEEDS=$(IMPROVED_SEEDS) OUT=results/improved EXTRA=1 JOBS=$(JOBS) scripts/improved_table
 	@if [ -d results/test1/seeds ]; then source build/setup.bash && rosrun adaptive_autonomy summarise_seeds -q results \
 	  && echo "improved: table added to results/summary.md"; fi
+
+## Queue disciplines: Tests 1-4 under drop_newest (default), drop_oldest, unbounded (max_queue 0)
+## and per_topic, FIDELITY_SEEDS seeds each (default 0-19), JOBS workers, batch runtime, nice 10 ->
+## results/fidelity/<discipline>/summary.md (every claim's verdict) and results/fidelity/table.md.
+## Seeds with a bag already are reused. Long (about 4 x make reproduce); not in make test.
+FIDELITY_SEEDS ?= 0-19
+fidelity: setup
+	@source build/setup.bash && nice -n 10 scripts/fidelity_table seeds:=$(FIDELITY_SEEDS) jobs:=$(JOBS) out:=results/fidelity
 
 ## The fault table (owner liveness): Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
 ## vs RECOVERY, FAULT_SEEDS seeds each (default 20), batch runtime -> results/faults/faults.md.

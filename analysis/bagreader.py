@@ -31,7 +31,10 @@ topic                      type                            RunData field
 /BASE/state                adaptive_autonomy/StateRelay    base_position [(t, x, y, z)]
 /channel/stats             adaptive_autonomy/ChannelStats  channel_links [last per link/topic];
                                                            dropped_loss/_range/_queue None in
-                                                           bags older than those fields
+                                                           bags older than those fields;
+                                                           channel_samples [(t, [(src, dst, topic,
+                                                           offered_msgs, offered_bytes,
+                                                           delivered_msgs, queue_length, bps)])]
 /<agent>/mission_status    std_msgs/String                 mission_status [(t, text)]
 /scenario                  std_msgs/String (YAML)          scenario (dict or None)
 /scenario/faults           adaptive_autonomy/FaultEvent    faults [record], repeats removed
@@ -101,6 +104,9 @@ class RunData:
     channel_links: list = field(default_factory=list)
     channel_messages: int = 0
     channel_last_time: float = None  # time of the last /channel/stats (the counters' end)
+    # Every /channel/stats as (t, [(src, dst, topic, offered_msgs, offered_bytes, delivered_msgs,
+    # queue_length, bps)]), for saturation over time (derived.saturation).
+    channel_samples: list = field(default_factory=list)
     mission_status: list = field(default_factory=list)
     # Relayed states: {'t', 'agent', 'dir' ('out' sent by agent, 'in' received by it), 'sender',
     # 'id', 'stamp'}, for delivery by distance band (metrics.state_delivery_by_band).
@@ -292,6 +298,9 @@ def read_run(path):
             if topic == '/channel/stats':
                 run.channel_messages += 1
                 run.channel_last_time = t
+                run.channel_samples.append((t, [(ln.src, ln.dst, ln.topic, int(ln.offered_msgs), int(ln.offered_bytes),
+                                                 int(ln.delivered_msgs), int(ln.queue_length), float(ln.bps))
+                                                for ln in msg.links]))
                 for ln in msg.links:
                     rec = {'src': ln.src, 'dst': ln.dst, 'topic': ln.topic}
                     rec.update({f: int(getattr(ln, f)) for f in _LINK_FIELDS})

@@ -34,6 +34,18 @@ Rules (stated in the report too):
 * **PageRank floor** (``floor_share``): an agent is at the floor while its own PageRank is within
   ``FLOOR_TOLERANCE`` of (1-d)/N; share of its time from its first to its last sample, each
   sample held until the next.
+* **Saturation** (``saturation``): from every /channel/stats (cumulative counters, each link's
+  queue and rate when published, 1 Hz). Per directed link, the bits offered between two
+  consecutive stats messages (all topics) against what the link could carry in that interval at
+  its rate at the interval's start: ``band_load`` = offered bits / (rate x time) over the
+  intervals with a finite rate > 0 (min_dist..max_dist), ``band_overloaded_share`` the share of
+  that time in which the offer exceeded the rate; the time with an unlimited rate (inside
+  min_dist) and without a link (rate 0) apart. Queue occupancy: the messages waiting on the link
+  (all topics) at each stats message, held until the next; ``queue_full_share`` the share of
+  time a message offered then would have found its queue full (the link's total at
+  ``max_queue`` for drop_newest/drop_oldest, any topic's queue at it for per_topic; None when
+  unbounded; sampled at 1 Hz, it misses a queue that a transmission start left one short), and
+  ``queue_fill`` the mean occupancy over max_queue. Delivered share per message type: delivered / offered at the last stats message.
 * **Quantiles over agents** (``agent_quantiles``): above ``figures.MAX_LINES`` agents a figure shows
   the median and the 10-90 % band over agents at every sample time (each agent's latest value at
   or before it) and the agents farthest from the median (mean absolute distance).
@@ -44,7 +56,7 @@ import warnings
 
 import networkx
 
-from analysis.metrics import message_type_name, nearest_neighbour, sort_agents
+from analysis.metrics import agent_key, message_type_name, nearest_neighbour, sort_agents
 
 DROP_CAUSES = ('dropped_loss', 'dropped_range', 'dropped_queue')
 COMPLETED = 'completed'
@@ -440,6 +452,134 @@ def fault_spans(events):
         else:
             span['end'] = e['t']
     return [spans[i] for i in sorted(spans)]
+
+
+# ---------------------------------------------------------------------------- saturation
+
+SATURATION_BIN = 30.0   # s: bins of the queue-occupancy series
+
+
+def queue_discipline(overrides, max_queue):
+    """The channel's queue discipline of a run from the batch runner's set:= text and /scenario's
+    max_queue: 'unbounded' (max_queue 0), the override's queue_discipline, else 'drop_newest'
+    (config/channel.yaml's default)."""
+    try:
+        if max_queue is not None and int(max_queue) == 0:
+            return 'unbounded'
+    except (TypeError, ValueError):
+        pass
+    for item in str(overrides or '').split(','):
+        key, _, value = item.partition('=')
+        if key.strip() == '/globalsync/queue_discipline' and value.strip():
+            return value.strip()
+    return 'drop_newest'
+
+
+def saturation(samples, max_queue=None, discipline='drop_newest', bin_s=SATURATION_BIN):
+    """Saturation of the channel (rules in the module docstring) from bagreader's
+    ``channel_samples`` [(t, [(src, dst, topic, offered_msgs, offered_bytes, delivered_msgs,
+    queue_length, bps)])]; a stats message without a key keeps its last values (large swarms send
+    only changed links). None with fewer than two stats messages. Returns {'discipline',
+    'max_queue', 'samples', 'links' [per link: src, dst, offered_bps, band_rate_bps, band_load,
+    band_overloaded_share, time_band, time_unlimited, time_no_link, queue_mean, queue_max,
+    queue_full_share], 'offered_bps_mean', 'band_load', 'band_overloaded_share', 'queue_mean',
+    'queue_max', 'queue_full_share', 'queue_fill', 'delivered_share' {type: share}, 'queue_series' [[t, mean
+    messages waiting per link]]}."""
+    pts = sorted(samples, key=lambda p: p[0])
+    if len(pts) < 2:
+        return None
+    cap = int(max_queue) if max_queue is not None else None
+    bounded = cap is not None and cap > 0 and discipline != 'unbounded'
+    state = {}                                  # (src, dst, topic) -> record
+    acc = {}                                    # (src, dst) -> accumulators
+    bins = {}                                   # bin index -> [sum of per-link means, samples]
+
+    def link(key):
+        return acc.setdefault(key, {'bits': 0.0, 'band_bits': 0.0, 'band_cap': 0.0, 'band_t': 0.0, 'over_t': 0.0,
+                                    'unl_t': 0.0, 'none_t': 0.0, 'q_area': 0.0, 'q_max': 0, 'full_t': 0.0, 't': 0.0})
+
+    def snapshot():
+        per = {}
+        for (src, dst, topic), r in state.items():
+            row = per.setdefault((src, dst), {'bytes': 0, 'queued': 0, 'top': 0, 'bps': r[4]})
+            row['bytes'] += r[1]
+            row['queued'] += r[3]
+            row['top'] = max(row['top'], r[3])
+        return per
+
+    def update(recs):   # state: (offered_msgs, offered_bytes, delivered_msgs, queue_length, bps)
+        for rec in recs:
+            state[tuple(rec[:3])] = tuple(rec[3:])
+
+    update(pts[0][1])
+    prev_t, prev = pts[0][0], snapshot()
+    for t, recs in pts[1:]:
+        update(recs)
+        now = snapshot()
+        dt = t - prev_t
+        if dt <= 0:
+            prev_t, prev = t, now
+            continue
+        means = []
+        for key, row in now.items():
+            a = link(key)
+            before = prev.get(key, {'bytes': 0, 'queued': 0, 'top': 0, 'bps': row['bps']})
+            bits = 8.0 * max(0, row['bytes'] - before['bytes'])
+            rate = before['bps']
+            a['bits'] += bits
+            a['t'] += dt
+            if math.isinf(rate):
+                a['unl_t'] += dt
+            elif rate > 0:
+                a['band_t'] += dt
+                a['band_bits'] += bits
+                a['band_cap'] += rate * dt
+                if bits > rate * dt:
+                    a['over_t'] += dt
+            else:
+                a['none_t'] += dt
+            a['q_area'] += before['queued'] * dt
+            a['q_max'] = max(a['q_max'], before['queued'], row['queued'])
+            if bounded and (before['top'] if discipline == 'per_topic' else before['queued']) >= cap:
+                a['full_t'] += dt
+            means.append(before['queued'])
+        if means:
+            b = bins.setdefault(int(prev_t // bin_s), [0.0, 0])
+            b[0] += sum(means) / len(means)
+            b[1] += 1
+        prev_t, prev = t, now
+
+    def ratio(a, b):
+        return a / b if b else None
+
+    links = []
+    for (src, dst), a in sorted(acc.items(), key=lambda kv: (agent_key(kv[0][0]), agent_key(kv[0][1]))):
+        links.append({'src': src, 'dst': dst, 'offered_bps': ratio(a['bits'], a['t']),
+                      'band_rate_bps': ratio(a['band_cap'], a['band_t']), 'band_load': ratio(a['band_bits'], a['band_cap']),
+                      'band_overloaded_share': ratio(a['over_t'], a['band_t']),
+                      'time_band': a['band_t'], 'time_unlimited': a['unl_t'], 'time_no_link': a['none_t'],
+                      'queue_mean': ratio(a['q_area'], a['t']), 'queue_max': a['q_max'],
+                      'queue_full_share': ratio(a['full_t'], a['t']) if bounded else None})
+    offered, delivered = {}, {}
+    for (_src, _dst, topic), r in state.items():
+        name = message_type_name(topic)
+        offered[name] = offered.get(name, 0) + r[0]
+        delivered[name] = delivered.get(name, 0) + r[2]
+
+    def mean(key):
+        vals = [ln[key] for ln in links if ln[key] is not None]
+        return sum(vals) / len(vals) if vals else None
+
+    total = {k: sum(a[k] for a in acc.values()) for k in ('band_bits', 'band_cap', 'band_t', 'over_t')}
+    return {'discipline': discipline, 'max_queue': cap, 'samples': len(pts), 'links': links,
+            'offered_bps_mean': mean('offered_bps'),
+            'band_load': ratio(total['band_bits'], total['band_cap']),
+            'band_overloaded_share': ratio(total['over_t'], total['band_t']),
+            'queue_mean': mean('queue_mean'), 'queue_max': max((ln['queue_max'] for ln in links), default=None),
+            'queue_full_share': mean('queue_full_share'),
+            'queue_fill': mean('queue_mean') / cap if bounded and links else None,
+            'delivered_share': {k: delivered[k] / n for k, n in sorted(offered.items()) if n},
+            'queue_series': [[i * bin_s, v / n] for i, (v, n) in sorted(bins.items())]}
 
 
 # ---------------------------------------------------------------------------- health

@@ -111,6 +111,60 @@ METRICS = {
     'trust_hz_per_link': ('Trust messages per second per link (offered)', 'Hz', lambda m, s: _trust_hz(m), 'median'),
     'trust_offered_bytes': ('Trust size, offered', 'B', lambda m, s: _offered_bytes(m, 'Trust'), 'median'),
 }
+def _latency(m):
+    """Mean channel latency over every delivered message (LinkStats mean_latency weighted by delivered)."""
+    rows = [r for r in (m.get('channel_links') or []) if _num(r.get('delivered_msgs')) and _num(r.get('mean_latency')) is not None]
+    n = sum(_num(r['delivered_msgs']) for r in rows)
+    return sum(_num(r['delivered_msgs']) * _num(r['mean_latency']) for r in rows) / n if n else None
+
+
+def _floor_share(m, s):
+    v = _get(s, 'saturation', 'pagerank_floor_share')
+    return v if v is not None else _get(m, 'health', 'pagerank_floor_share')
+
+
+def _robot_floor_share(s):
+    by = _get(s, 'saturation', 'pagerank_floor_share_by_agent') or {}
+    vals = [v for a, v in by.items() if a != 'BASE']
+    return sum(vals) / len(vals) if vals else None
+
+
+METRICS.update({
+    'pagerank_floor_share': ('own PageRank at the floor (1-d)/N, share of time (mean over agents)', 'share',
+                             _floor_share, 'median'),
+    'pagerank_floor_share_robots': ('robots\' own PageRank at the floor, share of time', 'share',
+                                    lambda m, s: _robot_floor_share(s), 'median'),
+    'offered_bps_per_link': ('offered bit rate per link (all topics)', 'bit/s',
+                             lambda m, s: _get(s, 'saturation', 'offered_bps_mean'), 'median'),
+    'band_load': ('offered / link rate, min_dist..max_dist', '', lambda m, s: _get(s, 'saturation', 'band_load'), 'median'),
+    'band_overloaded_share': ('share of band time the offer exceeded the rate', 'share',
+                              lambda m, s: _get(s, 'saturation', 'band_overloaded_share'), 'median'),
+    'queue_mean': ('messages waiting per link (time mean)', '', lambda m, s: _get(s, 'saturation', 'queue_mean'), 'median'),
+    'queue_fill': ('queue occupancy / max_queue', 'share', lambda m, s: _get(s, 'saturation', 'queue_fill'), 'median'),
+    'queue_full_share': ('share of time a link\'s queue was at max_queue', 'share',
+                         lambda m, s: _get(s, 'saturation', 'queue_full_share'), 'median'),
+    'latency_mean': ('channel latency, mean over delivered messages', 's', lambda m, s: _latency(m), 'median'),
+    'dropped_share_queue': ('messages dropped at full queues, share of offered', 'share',
+                            lambda m, s: _get(m, 'health', 'dropped_share_by_cause', 'dropped_queue'), 'median'),
+    'pairs_inside': ('agent pairs inside min_dist (unlimited), share of pair-time', 'share',
+                     lambda m, s: _get(s, 'bands', 'pair_share', 'inside'), 'median'),
+    'pairs_band': ('agent pairs in min_dist..max_dist, share of pair-time', 'share',
+                   lambda m, s: _get(s, 'bands', 'pair_share', 'band'), 'median'),
+    'pairs_beyond': ('agent pairs beyond max_dist, share of pair-time', 'share',
+                     lambda m, s: _get(s, 'bands', 'pair_share', 'beyond'), 'median'),
+})
+for _b in ('inside', 'band', 'beyond'):
+    METRICS['conflicts_' + _b] = ('conflicts with the deciders %s' % {'inside': 'inside min_dist', 'band': 'in the band',
+                                                                        'beyond': 'beyond max_dist'}[_b], '',
+                                  (lambda b: lambda m, s: _get(s, 'bands', 'conflicts', b))(_b), 'median')
+for _t in PACKET_TYPES:
+    METRICS['delivered_share_' + _t] = ('%s delivered share' % _t, 'share',
+                                        (lambda t: lambda m, s: _get(s, 'saturation', 'delivered_share', t))(_t), 'median')
+SATURATION_METRICS = ('pagerank_floor_share', 'pagerank_floor_share_robots', 'offered_bps_per_link', 'band_load',
+                      'band_overloaded_share', 'queue_mean', 'queue_fill', 'queue_full_share', 'dropped_share_queue',
+                      'latency_mean') + tuple('delivered_share_' + t for t in PACKET_TYPES) + (
+                      'pairs_inside', 'pairs_band', 'pairs_beyond', 'conflicts_inside', 'conflicts_band', 'conflicts_beyond')
+FIDELITY_DOC = 'docs/fidelity.md'
 for _t in PACKET_TYPES:
     METRICS['packet_bytes_' + _t] = ('%s packet size' % _t, 'B',
                                      (lambda t: lambda m, s: _get(m, 'packets', 'types', t, 'mean_bytes'))(_t), 'median')
@@ -187,10 +241,11 @@ def load_folders(folders, from_bags=True, jobs=None):
                 log.warning('%s: unreadable (%s); seed left out', path, err)
                 continue
             sm = m.get('seed_metrics')
+            # seed metrics from before saturation existed are computed again from the bag
             entry = {'path': path, 'metrics': m, 'seed_metrics': sm,
                      'seed_metrics_source': 'metrics.json' if sm is not None else None}
             out[key][int(mt.group(1))] = entry
-            if sm is None and from_bags and os.path.isfile(os.path.join(folder, name, 'run.bag')):
+            if (sm is None or 'saturation' not in sm) and from_bags and os.path.isfile(os.path.join(folder, name, 'run.bag')):
                 todo.append(entry)
     if todo:
         folders_todo = [os.path.dirname(e['path']) for e in todo]
@@ -386,7 +441,14 @@ def claims_table(rows):
                       '**%s**' % r['verdict'], r['why']] for i, r in enumerate(rows)])
 
 
-def render(tree, smp, desc, rows, figures, tests=TESTS, title='# Tests 1-4 over seeds against the thesis'):
+def fidelity_link(out_md):
+    """docs/fidelity.md relative to the folder of a summary.md."""
+    root = os.path.dirname(os.path.dirname(os.path.realpath(__file__)))
+    return os.path.relpath(os.path.join(root, FIDELITY_DOC), os.path.dirname(os.path.abspath(out_md)))
+
+
+def render(tree, smp, desc, rows, figures, tests=TESTS, title='# Tests 1-4 over seeds against the thesis',
+           doc_link=None):
     md = [title + '\n']
     counts = ', '.join('%s: %d' % (t.replace('test', 'Test '), len(tree.get(t) or {})) for t in tests)
     md.append('The thesis reports one unseeded run per test; here every test ran once per seed (%s seeds) '
@@ -407,6 +469,8 @@ def render(tree, smp, desc, rows, figures, tests=TESTS, title='# Tests 1-4 over 
     for r in rows:
         counts_v[r['verdict']] = counts_v.get(r['verdict'], 0) + 1
     md.append('Verdicts: %s.\n' % ', '.join('%d %s' % (n, v) for v, n in sorted(counts_v.items())))
+    md.append('Why a claim is not reproduced or not comparable, with the evidence: [%s](%s).\n'
+              % (FIDELITY_DOC, doc_link or FIDELITY_DOC))
     md.append('## Distributions\n')
     for key, _, _ in BOX_FIGURES:
         if figures.get(key):
@@ -425,6 +489,15 @@ def render(tree, smp, desc, rows, figures, tests=TESTS, title='# Tests 1-4 over 
         if missing:
             md.append('_Seeds without seed metrics (no seed_metrics in metrics.json and no readable run.bag): %s._\n'
                       % ', '.join(map(str, missing)))
+    md.append('## Saturation and where the traffic is\n')
+    md.append('Median over seeds (analysis/derived.py saturation, analysis/seedmetrics.py bands): offered bit '
+              'rate per link against the link\'s rate where it is finite, queue occupancy, delivered share per '
+              'message type, the time at the PageRank floor, and where the agents and the conflicts\' deciders '
+              'were. Why claims are not reproduced: %s.\n' % FIDELITY_DOC)
+    md.append(md_table(['metric'] + [t.replace('test', 'Test ') for t in tests],
+                       [['%s%s' % (METRICS[k][0], ' [%s]' % METRICS[k][1] if METRICS[k][1] else '')]
+                        + [fmt(desc[t][k]['median']) if tree.get(t) else fmt(None) for t in tests]
+                        for k in SATURATION_METRICS]) + '\n')
     md.append('## Packet size and channel use (thesis 8.5)\n')
     md.append(_packet_table(desc, tests) + '\n')
     md.append('The formats differ. ' + PACKET_FORMAT_NOTE + '\n')
@@ -453,7 +526,7 @@ def summarise(results, out_md=None, out_json=None, figdir=None, tests=TESTS, fro
         box_figure(smp, key, ylabel, os.path.join(figdir, fname), tests, title)
         figures[key] = os.path.relpath(os.path.join(figdir, fname), os.path.dirname(os.path.abspath(out_md)))
     with open(out_md, 'w') as f:
-        f.write(render(tree, smp, desc, rows, figures, tests) + '\n' + wire_packet_table(results) + '\n'
+        f.write(render(tree, smp, desc, rows, figures, tests, doc_link=fidelity_link(out_md)) + '\n' + wire_packet_table(results) + '\n'
                 + improved_mode_table(results))
     doc = {'schema': SCHEMA,
            'stats': {'resamples': stats.RESAMPLES, 'seed': stats.SEED, 'level': stats.LEVEL,

@@ -790,7 +790,44 @@ def render_report(m):
         md.append(causes_note(m) + '\n')
     else:
         md.append('_No /channel/stats messages recorded._\n')
+    md.extend(saturation_lines(m))
     return '\n'.join(md)
+
+
+def saturation_lines(m):
+    """## Saturation: offered bit rate against the link's rate, queue occupancy, delivered share per
+    message type and time at the PageRank floor (seedmetrics.saturation; rules in analysis.derived)."""
+    sat = (m.get('seed_metrics') or {}).get('saturation')
+    if not sat:
+        return []
+    md = ['## Saturation\n',
+          'Queue discipline %s, max_queue %s (0 = unbounded). Every link (all topics) between two '
+          '/channel/stats messages (%d): offered bits against the link\'s rate x time where the rate is '
+          'finite (min_dist..max_dist: "load" > 1 means more offered than the link can carry), the '
+          'time with an unlimited rate (inside min_dist) and without a link apart; queue = messages '
+          'waiting, held between stats messages. Over all links: load in the band %s, overloaded %s of '
+          'the band time, queue mean %s (%s of max_queue), at max_queue %s of the time. Own PageRank at '
+          'the floor (1-d)/N: %s of the time (mean over agents: %s).\n'
+          % (sat.get('discipline'), fmt(sat.get('max_queue')), sat.get('samples') or 0, fmt(sat.get('band_load'), 2),
+             _pct(sat.get('band_overloaded_share')), fmt(sat.get('queue_mean'), 1), _pct(sat.get('queue_fill')),
+             _pct(sat.get('queue_full_share')), _pct(sat.get('pagerank_floor_share')),
+             ', '.join('%s %s' % (a, _pct(v)) for a, v in (sat.get('pagerank_floor_share_by_agent') or {}).items())
+             or DASH)]
+    md.append(md_table(['message', 'delivered share'],
+                       [[MESSAGE_LABELS.get(k, k), _pct(v)] for k, v in (sat.get('delivered_share') or {}).items()]) + '\n')
+    if sat.get('links'):
+        md.append(md_table(['src', 'dst', 'offered [bit/s]', 'rate in band [bit/s]', 'load in band', 'overloaded',
+                            'band [s]', 'unlimited [s]', 'no link [s]', 'queue mean', 'queue max', 'at max_queue'],
+                           [[ln['src'], ln['dst'], fmt(ln['offered_bps'], 0), fmt(ln['band_rate_bps'], 0),
+                             fmt(ln['band_load'], 2), _pct(ln['band_overloaded_share']), fmt(ln['time_band'], 0),
+                             fmt(ln['time_unlimited'], 0), fmt(ln['time_no_link'], 0), fmt(ln['queue_mean'], 1),
+                             ln['queue_max'], _pct(ln['queue_full_share'])] for ln in sat['links']]) + '\n')
+    series = sat.get('queue_series') or []
+    if series:
+        md.append('Queue occupancy over time (messages waiting per link, mean over links, %s s bins): %s.\n'
+                  % (fmt(series[1][0] - series[0][0] if len(series) > 1 else None, 0),
+                     ', '.join('%s s %s' % (fmt(t, 0), fmt(v, 1)) for t, v in series)))
+    return md
 
 
 # ---------------------------------------------------------------------------- summary

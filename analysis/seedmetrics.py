@@ -37,6 +37,16 @@ Rules (each number states its own):
   share of each robot's grid points from its first assignment to the last completion anywhere
   at which it was idle, mean over robots. ``round_period``: bid_period + auction_period from
   /scenario when it carries them, else config/mission.yaml's.
+* **Saturation** (``saturation``): ``derived.saturation`` over the run's /channel/stats with the
+  run's ``max_queue`` and queue discipline (``derived.queue_discipline``), and the share of time
+  each agent's own PageRank sits at the floor (1-d)/N (``derived.floor_share``; mean over agents
+  ``pagerank_floor_share``).
+* **Where the traffic is** (``bands``): every pair of agents (BASE at its fixed position) on a
+  ``dt`` grid from the first to the last position of the robots, classed by distance: inside
+  min_dist (unlimited rate), the band min_dist..max_dist, beyond max_dist; ``pair_share`` the
+  share of pair-time in each. ``conflicts``: each conflict event (``metrics.conflict_table``
+  rows) classed by the distance between its two deciders at the later of the two decisions'
+  stamps (BASE's position fixed; ``unknown`` without positions or stamps).
 * **Duplicate completions**: tasks completed by more than one robot, and completions beyond one
   per task (``derived.completions``).
 """
@@ -232,6 +242,92 @@ def execution_times(statuses, completions):
     return busy, since_assigned
 
 
+def _scenario_num(scenario, key):
+    v = scenario.get(key)
+    if v == 'inf':
+        return math.inf
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        return None
+
+
+def saturation(run, pagerank, damping):
+    """derived.saturation of the run plus the PageRank floor shares (module docstring)."""
+    scenario = run.scenario or {}
+    max_queue = scenario.get('max_queue')
+    out = derived.saturation(run.channel_samples, max_queue,
+                             derived.queue_discipline(scenario.get('overrides'), max_queue))
+    if out is None:
+        return None
+    n = len(set(run.agents) | set(run.pagerank) | set(run.trust))
+    floor = derived.pagerank_floor(n, damping)
+    shares = {}
+    for a, pts in pagerank.items():
+        share, _ = derived.floor_share(pts, floor)
+        if share is not None:
+            shares[a] = share
+    out['pagerank_floor'] = floor
+    out['pagerank_floor_share_by_agent'] = shares
+    out['pagerank_floor_share'] = sum(shares.values()) / len(shares) if shares else None
+    return out
+
+
+def _position_at(track, times, t):
+    i = bisect.bisect_right(times, t + 1e-9) - 1
+    return track[max(i, 0)][1:4] if track else None
+
+
+def band_of(d, min_dist, max_dist):
+    """'inside' (< min_dist: unlimited rate), 'band' (min_dist..max_dist), 'beyond'."""
+    if d < min_dist:
+        return 'inside'
+    return 'band' if d <= max_dist else 'beyond'
+
+
+def bands(run, dt=1.0):
+    """Pair-time by distance band and conflicts by where the deciders were (module docstring);
+    None without min_dist/max_dist in /scenario."""
+    scenario = run.scenario or {}
+    lo, hi = _scenario_num(scenario, 'min_dist'), _scenario_num(scenario, 'max_dist')
+    if lo is None or hi is None:
+        return None
+    tracks = {r: run.odom[r] for r in run.robots if run.odom.get(r)}
+    base = scenario.get('base_position') or [0.0, 0.0, 0.0]
+    fixed = {'BASE': tuple(float(v) for v in base[:3])}
+    times = {r: [p[0] for p in tr] for r, tr in tracks.items()}
+
+    def where(agent, t):
+        if agent in fixed:
+            return fixed[agent]
+        return _position_at(tracks[agent], times[agent], t) if agent in tracks else None
+
+    names = sorted(tracks) + sorted(fixed)
+    pair_t = {'inside': 0.0, 'band': 0.0, 'beyond': 0.0}
+    if tracks:
+        t0 = min(tr[0][0] for tr in tracks.values())
+        t1 = max(tr[-1][0] for tr in tracks.values())
+        k = 0
+        while t0 + k * dt <= t1:
+            t = t0 + k * dt
+            for i, a in enumerate(names):
+                for b in names[i + 1:]:
+                    pa, pb = where(a, t), where(b, t)
+                    if pa is not None and pb is not None:
+                        pair_t[band_of(math.dist(pa, pb), lo, hi)] += dt
+            k += 1
+    total = sum(pair_t.values())
+    by_band = {'inside': 0, 'band': 0, 'beyond': 0, 'unknown': 0}
+    for row in metrics.conflict_table(run.conflicts, run.taskstatus)['rows']:
+        stamps = [s for s in (row.get('winner_stamp'), row.get('loser_stamp')) if s is not None]
+        pa = where(row.get('winner_decider'), max(stamps)) if stamps else None
+        pb = where(row.get('loser_decider'), max(stamps)) if stamps else None
+        by_band['unknown' if pa is None or pb is None else band_of(math.dist(pa, pb), lo, hi)] += 1
+    return {'min_dist': lo, 'max_dist': hi, 'pair_time': pair_t,
+            'pair_share': {k: v / total for k, v in pair_t.items()} if total else None,
+            'conflicts': by_band}
+
+
 def compute(run, window=WINDOW, warmup=WARMUP, tolerance=TOLERANCE, dt=1.0, centralised=None):
     """Every number of the module docstring for one RunData (plain data, JSON-ready).
 
@@ -264,6 +360,8 @@ def compute(run, window=WINDOW, warmup=WARMUP, tolerance=TOLERANCE, dt=1.0, cent
                            'median_since_assignment': _median(since_assigned.values()),
                            'round_period': period,
                            'round_period_source': period_source},
+        'saturation': saturation(run, pagerank, damping),
+        'bands': bands(run, dt),
         'duplicates': {'tasks': len(comp['duplicated_tasks']),
                        'extra_completions': comp['completions_sum'] - comp['tasks_completed']},
     }
