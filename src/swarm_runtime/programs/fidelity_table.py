@@ -4,14 +4,14 @@ PageRank floor share, mission time and latency per discipline (analysis.fidelity
 
 usage: fidelity_table [seeds:=0-19] [out:=results/fidelity] [jobs:=1] [tests:="test1 test2 test3 test4"]
                       [disciplines:="drop_newest drop_oldest unbounded per_topic"] [reuse:=1]
-                      [share_unlimited:=1]
+                      [share_unlimited:=1] [summary:=1]
 
 Each argument may also come from the environment in upper case (SEEDS=0-4 JOBS=2 fidelity_table;
 `make fidelity` sets SEEDS, OUT and JOBS); an argument wins over the environment. A discipline is
 the channel's ``queue_discipline`` (config/channel.yaml) with the default ``max_queue``, or
 ``unbounded`` (``max_queue: 0``, one FIFO per link). Test 1 (unlimited channel: nothing ever waits)
 runs under the first discipline only, the others link to it (share_unlimited:=0 runs it under
-each). reuse:=1 (default) runs only the seeds
+each). summary:=0 only runs (no summaries, no table). reuse:=1 (default) runs only the seeds
 without a run.bag in OUT/<discipline>/<test>/seeds/seed<N>/ (a seed whose analysis failed is
 analysed again from its bag); reuse:=0 runs every seed again. Long
 (about 4 x the CPU of `make reproduce`); not in make test. Needs a sourced workspace.
@@ -26,7 +26,7 @@ import sys
 DISCIPLINES = ('drop_newest', 'drop_oldest', 'unbounded', 'per_topic')
 DEFAULTS = (('seeds', '0-19'), ('out', 'results/fidelity'), ('jobs', '1'),
             ('tests', 'test1 test2 test3 test4'), ('disciplines', ' '.join(DISCIPLINES)), ('reuse', '1'),
-            ('share_unlimited', '1'))
+            ('share_unlimited', '1'), ('summary', '1'))
 # Tests whose channel is unlimited at every distance (min_dist inf, config/channel.yaml): a
 # message never waits in a queue, so the discipline cannot change a run (a drop_newest and a
 # per_topic bag of Test 1 seed 0 are identical); with share_unlimited:=1 they run under the
@@ -143,6 +143,8 @@ def main(argv=None):
         sys.stderr.write('fidelity_table: %s\n' % err)
         return 2
     run_all(opts)
+    if opts['summary'] != '1':
+        return 0
     os.makedirs(opts['out'], exist_ok=True)
     summarise(opts)
     return write_table(opts)
