@@ -152,8 +152,8 @@ def live_vs_batch(live, doc, test='test1', metrics=LIVE):
     for k in metrics:
         x, y = per_live[k], seed_values(doc, test, k)
         _, p = stats.mann_whitney_u(x, y, 'two-sided')
-        rows.append([multiseed.METRICS[k][0], '%s (%s)' % (fmt(stats.median(x)), ', '.join(fmt(v, 2) for v in x)),
-                     '%s (%s)' % (fmt(stats.median(y)), ', '.join(fmt(v, 2) for v in y)), fmt(p, 3)])
+        rows.append([multiseed.METRICS[k][0], '%s (%s)' % (fmt(stats.median(x)), ', '.join(fmt(v) for v in x)),
+                     '%s (%s)' % (fmt(stats.median(y)), ', '.join(fmt(v) for v in y)), fmt(p, 3)])
     return rows
 
 
