@@ -2,8 +2,8 @@
 
     python3 -m analysis.improved_table results/improved      # -> markdown on stdout
 
-Reads DIR/<config>/<test>/seed<N>/metrics.json (as ``scripts/improved_table`` writes them with the
-batch runner) and gives per config and test: seeds, share verified, mission time (the verdict's;
+Reads DIR/<config>/<test>/seed<N>/metrics.json (as ``make improved``'s sweep,
+config/sweeps/improved.yaml, writes them) and gives per config and test: seeds, share verified, mission time (the verdict's;
 median and 95 % percentile-bootstrap CI, analysis.stats) and its ratio to REFERENCE, conflicts
 and wrong winners (thesis 8.4 counting, analysis.metrics.conflict_table: sum and the largest
 seed; beside it the count by the decision each task ended with, ``wrong_winners_final``),
@@ -23,10 +23,12 @@ CONFIGS = ('faithful', 'arbitration', 'trust', 'battery', 'release', 'seed', 'au
            'faithful_recovery', 'improved_recovery', 'lowbatt_faithful', 'lowbatt_battery')
 
 
-def _seed_metrics(folder):
+def _seed_metrics(folder, only=None):
     out = []
     for path in sorted(glob.glob(os.path.join(folder, 'seed*', 'metrics.json')),
                        key=lambda p: int(re.findall(r'seed(\d+)', p)[-1])):
+        if only is not None and int(re.findall(r'seed(\d+)', path)[-1]) not in only:
+            continue
         with open(path) as f:
             out.append(json.load(f))
     return out
@@ -58,15 +60,16 @@ def row(metrics):
             'bytes_per_task': stats.median(per_task) if per_task else None}
 
 
-def table(root):
-    """{config: {test: row}} for every config folder present under root."""
+def table(root, only=None):
+    """{config: {test: row}} for every config folder present under root (``only``: {config:
+    seeds}, those seeds alone)."""
     out = {}
     for config in sorted(os.listdir(root), key=lambda c: (CONFIGS.index(c) if c in CONFIGS else 99, c)):
         folder = os.path.join(root, config)
-        if not os.path.isdir(folder):
+        if not os.path.isdir(folder) or (only is not None and config not in only):
             continue
         for test in sorted(os.listdir(folder)):
-            metrics = _seed_metrics(os.path.join(folder, test))
+            metrics = _seed_metrics(os.path.join(folder, test), (only or {}).get(config))
             if metrics:
                 out.setdefault(config, {})[test] = row(metrics)
     return out

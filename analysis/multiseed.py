@@ -167,9 +167,10 @@ def load_test(folder, from_bags=True, jobs=None):
     return tree['_']
 
 
-def load_folders(folders, from_bags=True, jobs=None):
+def load_folders(folders, from_bags=True, jobs=None, only=None):
     """{key: {seed: entry}} for {key: folder}; the seed metrics missing from metrics.json are
-    computed from the bags in ``jobs`` worker processes (default: every core)."""
+    computed from the bags in ``jobs`` worker processes (default: every core). ``only``: {key:
+    seeds} to read no other seed folders of those keys (a sweep's own seeds)."""
     out, todo = {}, []
     for key, folder in folders.items():
         out[key] = {}
@@ -179,6 +180,8 @@ def load_folders(folders, from_bags=True, jobs=None):
             mt = _SEED_DIR.match(name)
             path = os.path.join(folder, name, 'metrics.json')
             if not mt or not os.path.isfile(path):
+                continue
+            if only and key in only and int(mt.group(1)) not in only[key]:
                 continue
             try:
                 with open(path) as f:
@@ -207,9 +210,9 @@ def load_folders(folders, from_bags=True, jobs=None):
     return {k: dict(sorted(v.items())) for k, v in out.items()}
 
 
-def load(results, tests=TESTS, from_bags=True, jobs=None):
-    """{test: {seed: entry}} from results/<test>/seeds/."""
-    return load_folders({t: os.path.join(results, t, 'seeds') for t in tests}, from_bags, jobs)
+def load(results, tests=TESTS, from_bags=True, jobs=None, only=None):
+    """{test: {seed: entry}} from results/<test>/seeds/ (``only``: {test: seeds})."""
+    return load_folders({t: os.path.join(results, t, 'seeds') for t in tests}, from_bags, jobs, only)
 
 
 def samples(tree):
@@ -437,13 +440,14 @@ def _entry_json(e):
             'metrics': e['metrics']}
 
 
-def summarise(results, out_md=None, out_json=None, figdir=None, tests=TESTS, from_bags=True):
-    """Write summary.md, summary.json and the box plots; returns {'md', 'json', 'figures', 'claims', 'seeds'}."""
+def summarise(results, out_md=None, out_json=None, figdir=None, tests=TESTS, from_bags=True, only=None):
+    """Write summary.md, summary.json and the box plots; returns {'md', 'json', 'figures', 'claims', 'seeds'}.
+    ``only``: {test: seeds} to summarise those seeds alone (a sweep's)."""
     out_md = out_md or os.path.join(results, 'summary.md')
     out_json = out_json or os.path.join(os.path.dirname(out_md), 'summary.json')
     figdir = figdir or os.path.dirname(out_md)
     os.makedirs(figdir, exist_ok=True)
-    tree = load(results, tests, from_bags)
+    tree = load(results, tests, from_bags, only=only)
     smp = samples(tree)
     desc = describe_all(smp)
     rows = claims.evaluate(smp, configs(tree))
@@ -555,17 +559,17 @@ SENS_CLAIMS = ('conflicts_test2', 'conflicts_test4', 'wrong_test2', 'wrong_test4
 _POINT = re.compile(r'^([A-Za-z_]+)=(.+)$')
 
 
-def load_sweep(root, tests=SENS_TESTS, from_bags=True):
+def load_sweep(root, tests=SENS_TESTS, from_bags=True, only=None):
     """{(param, value text): {test: {seed: entry}}} of root/<param>=<value>/<test>/seed<N>/.
 
     root/default/ (the default configuration, run once) counts as the default value of every
-    parameter of ``SWEEP_DEFAULTS`` that has a point of its own."""
+    parameter of ``SWEEP_DEFAULTS`` that has a point of its own. ``only``: {point name: seeds}."""
     folders = {}
     for name in sorted(os.listdir(root)) if os.path.isdir(root) else []:
         if os.path.isdir(os.path.join(root, name)) and (name == 'default' or _POINT.match(name)):
             for t in tests:
                 folders[(name, t)] = os.path.join(root, name, t)
-    loaded = load_folders(folders, from_bags)
+    loaded = load_folders(folders, from_bags, only=only and {(n, t): v for n, v in only.items() for t in tests})
     out, default = {}, None
     for name in sorted({k[0] for k in folders}):
         per_test = {t: loaded[(name, t)] for t in tests}
@@ -589,9 +593,9 @@ def _value_key(text):
         return (1, 0.0, text)
 
 
-def sensitivity(root, out_md, tests=SENS_TESTS, from_bags=True):
+def sensitivity(root, out_md, tests=SENS_TESTS, from_bags=True, only=None):
     """results/sensitivity.md (+ sensitivity.json, sensitivity.png next to it) from a sweep."""
-    sweep = load_sweep(root, tests, from_bags)
+    sweep = load_sweep(root, tests, from_bags, only)
     points = {}
     for (param, value), tree in sweep.items():
         smp = samples(tree)

@@ -13,7 +13,8 @@ debs=(ros-core-python-dev ros-base-python-dev catkin python3-rosbag python3-rost
       ros-message-generation ros-message-runtime python3-geometry-msgs python3-nav-msgs
       python3-visualization-msgs rosbash python3-numpy python3-scipy python3-matplotlib
       python3-networkx python3-yaml python3-pytest catkin-lint pyflakes3 python3-hypothesis
-      python3-diagnostic-msgs rviz xvfb libgl1-mesa-dri)
+      python3-diagnostic-msgs rviz xvfb libgl1-mesa-dri
+      python3-distributed python3-dask python3-tqdm)
 
 missing=()
 for p in "${debs[@]}"; do

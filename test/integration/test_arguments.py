@@ -129,7 +129,7 @@ def test_make_run_refuses_a_bad_fault_variable_before_setup(tmp_path, var, expec
     assert wall < 5.0
 
 
-@pytest.mark.parametrize('program', ['run_scenario', 'experiment', 'faults_table', 'improved_table',
+@pytest.mark.parametrize('program', ['run_scenario', 'experiment', 'sweep',
                                      'record_when_ready', 'replay_play'])
 def test_every_program_is_a_shim_with_help(program):
     """scripts/<name> is at most 10 lines over swarm_runtime.programs.<name>, whose main(argv)

@@ -9,7 +9,7 @@ import subprocess
 import pytest
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
-PROGRAMS = ('run_scenario', 'experiment', 'faults_table', 'improved_table', 'record_when_ready', 'replay_play',
+PROGRAMS = ('run_scenario', 'experiment', 'sweep', 'record_when_ready', 'replay_play',
             'analyse_bag', 'summarise_seeds', 'batch')
 
 

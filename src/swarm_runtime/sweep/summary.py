@@ -1,0 +1,111 @@
+"""What a sweep writes from its seed folders: OUT/summary.md + summary.json, and the tables of
+the experiments (``tables:`` of the sweep file).
+
+The sweep's summary (``summary: sweep``): per point and test, the seeds, the share verified,
+the median mission time with its 95 % percentile-bootstrap interval (analysis.stats), conflicts
+(median), wrong winners (sum, largest), duplicate completions (median, largest), bytes offered
+per task completed (median) — analysis.improved_table.row — and the point's own ``metrics``
+(analysis.multiseed.METRICS: median or mean with its interval). ``summary: claims`` writes
+analysis.multiseed's summary instead (Tests 1-4 against the thesis, the claims' verdicts; the
+layout must be ``{test}/seeds``, as ``make reproduce`` has it).
+"""
+import json
+import os
+
+from analysis import improved_table, multiseed, stats
+from analysis.report import fmt, md_table
+
+
+def _seed_metrics(folder, seeds):
+    out = []
+    for s in seeds:
+        try:
+            with open(os.path.join(folder, 'seed%d' % s, 'metrics.json')) as f:
+                out.append(json.load(f))
+        except (OSError, ValueError):
+            pass
+    return out
+
+
+def sweep_summary(sweep):
+    """{point: {test: row}} of the sweep's own seeds, written to OUT/summary.md and summary.json."""
+    s = sweep.settings
+    data = {}
+    for point, info in sweep.points.items():
+        for test in info['tests']:
+            metrics = _seed_metrics(os.path.join(s['out'], s['layout'].format(point=point, test=test)), info['seeds'])
+            row = improved_table.row(metrics)
+            row.pop('ratio', None)
+            extra = {}
+            for name in info['metrics']:
+                vals = [multiseed.values(m, m.get('seed_metrics'))[name] for m in metrics]
+                extra[name] = stats.describe(vals, multiseed.METRICS[name][3])
+            row['metrics'] = extra
+            data.setdefault(point, {})[test] = row
+    rows = []
+    for point, tests in data.items():
+        for test, r in tests.items():
+            ci = '[%s, %s]' % (fmt(r['time_ci'][0], 1), fmt(r['time_ci'][1], 1)) if r['time_ci'] else ''
+            extra = '; '.join('%s %s [%s]' % (k, fmt(d['median'] if multiseed.METRICS[k][3] == 'median' else d['mean']),
+                                              ', '.join(fmt(c) for c in d['ci']) if d['ci'] else '-')
+                              for k, d in r['metrics'].items())
+            rows.append([point, test, r['seeds'], fmt(r['verified'], 2), '%s %s' % (fmt(r['time_median'], 1), ci),
+                         fmt(r['conflicts_median']), '%d / %s' % (r['wrong_total'], fmt(r['wrong_max'], 0)),
+                         '%s / %s' % (fmt(r['dup_median']), fmt(r['dup_max'], 0)), fmt(r['bytes_per_task'], 0),
+                         extra or '-'])
+    md = ['# Sweep %s\n' % sweep.name,
+          (sweep.doc.get('description') or '').strip() + '\n',
+          'Seeds %s, tests %s; every seed\'s folder is OUT/%s/seed<N>/. Mission time: median over the '
+          'verified seeds with the 95 %% percentile-bootstrap interval of the median (%d resamples, seed %d).\n'
+          % (_ranges(s['seeds']), ', '.join(s['tests']), s['layout'], stats.RESAMPLES, stats.SEED),
+          md_table(['point', 'test', 'seeds', 'verified', 'mission time median [95 % CI] (s)', 'conflicts (median)',
+                    'wrong winners (sum / max)', 'duplicates (median / max)', 'bytes per task (median)',
+                    'point metrics: median [95 % CI]'], rows) + '\n']
+    with open(os.path.join(s['out'], 'summary.md'), 'w') as f:
+        f.write('\n'.join(md))
+    with open(os.path.join(s['out'], 'summary.json'), 'w') as f:
+        json.dump(multiseed._jsonable({'sweep': sweep.name, 'seeds': s['seeds'], 'tests': s['tests'],
+                                       'layout': s['layout'], 'points': data}), f, indent=1, allow_nan=False)
+    return data
+
+
+def _ranges(seeds):
+    parts, start = [], None
+    for i, v in enumerate(seeds):
+        if start is None:
+            start = v
+        if i + 1 == len(seeds) or seeds[i + 1] != v + 1:
+            parts.append(str(start) if start == v else '%d-%d' % (start, v))
+            start = None
+    return ','.join(parts)
+
+
+def claims_summary(sweep):
+    """analysis.multiseed's summary of Tests 1-4 (OUT/summary.md, summary.json, box plots)."""
+    s = sweep.settings
+    only = {t: set(sweep.points[p]['seeds']) for p in sweep.points for t in sweep.points[p]['tests']}
+    return multiseed.summarise(s['out'], tests=tuple(t for t in multiseed.TESTS if t in only), only=only)
+
+
+def tables(sweep):
+    """Each ``tables:`` entry of the sweep file; [(kind, path written)]."""
+    s = sweep.settings
+    written = []
+    seeds = {p: info['seeds'] for p, info in sweep.points.items()}
+    for table in s['tables']:
+        kind, opts = table['kind'], table.get('options') or {}
+        if kind == 'sensitivity':
+            path = os.path.normpath(os.path.join(s['out'], table.get('out', 'sensitivity.md')))
+            multiseed.sensitivity(s['out'], path, tests=tuple(s['tests']),
+                                  only={p: set(v) for p, v in seeds.items()})
+        elif kind == 'improved':
+            path = os.path.normpath(os.path.join(s['out'], table.get('out', 'table.md')))
+            with open(path, 'w') as f:
+                f.write(improved_table.markdown(improved_table.table(s['out'], only={p: set(v) for p, v in seeds.items()})))
+        elif kind == 'faults':
+            from analysis import faults_table
+            path = os.path.normpath(os.path.join(s['out'], table.get('out', 'faults.md')))
+            faults_table.write(s['out'], path, tests=s['tests'], seeds=_ranges(s['seeds']),
+                               time_limit=opts.get('time_limit', '-'), lost_limit=opts.get('lost_limit', '-'))
+        written.append((kind, path))
+    return written
