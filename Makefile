@@ -45,8 +45,8 @@ setup:
 run: setup
 	@source build/setup.bash && RUNTIME=$(RUNTIME) scripts/experiment $(TEST) $(OUT) $(SCENARIO_ARGS)
 
-## Tests 1-4 over SEEDS seeds each (default 20) on the batch runtime, JOBS worker processes
-## (default: every core), then results/summary.md, summary.json and summary_*.png: medians and
+## Tests 1-4 over SEEDS seeds each (default 20) on the batch runtime (sweep config/sweeps/reproduce.yaml;
+## a rerun skips the seeds already done), JOBS worker processes (default: every core), then results/summary.md, summary.json and summary_*.png: medians and
 ## 95 % bootstrap intervals next to the thesis's numbers, and every claim with a verdict
 ## (analysis/multiseed.py). Seed N of test T lands in results/T/seeds/seedN/ (bag, metrics.json,
 ## report.md, figures). LIVE=1: the four tests once each as live ROS runs, as before.
@@ -54,7 +54,6 @@ SEEDS ?= 20
 JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 SENS_SEEDS ?= 5
 LIVE ?= 0
-BATCH_ARGS = agents:=$(AGENTS) mission:=$(MISSION) time_limit:=$(TIME_LIMIT) duration:=0 jobs:=$(JOBS)
 CHECK_COUNTS = for v in 'SEEDS=$(SEEDS)' 'JOBS=$(JOBS)' 'SENS_SEEDS=$(SENS_SEEDS)'; do \
 	  [[ "$${v\#*=}" =~ ^[1-9][0-9]*$$ ]] || { echo "$$v: valid: a whole number >= 1" >&2; exit 2; }; done
 reproduce: setup
@@ -65,51 +64,47 @@ ifeq ($(LIVE),1)
 	@echo "reproduce: summary at results/summary.md"
 else
 	@$(CHECK_COUNTS)
-	@source build/setup.bash && start=$$(date +%s) && for t in test1 test2 test3 test4; do \
-	  rm -rf results/$$t/seeds; \
-	  rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SEEDS) - 1)) out:=results/$$t/seeds $(BATCH_ARGS) \
-	    || echo "reproduce: $$t ended with status $$? (see results/$$t/seeds/seeds.json)"; \
-	done && rosrun adaptive_autonomy summarise_seeds results \
-	  && echo "reproduce: $(SEEDS) seeds x 4 tests in $$(( $$(date +%s) - start )) s wall; summary at results/summary.md"
+	@source build/setup.bash && start=$$(date +%s) && status=0 && \
+	  rosrun adaptive_autonomy sweep config/sweeps/reproduce.yaml out:=results seeds:=0-$$(($(SEEDS) - 1)) $(SWEEP_ARGS) || status=$$?; \
+	  echo "reproduce: $(SEEDS) seeds x 4 tests in $$(( $$(date +%s) - start )) s wall (sweep status $$status); summary at results/summary.md"
 endif
 
 ## One parameter at a time on Tests 2 and 4 with SENS_SEEDS seeds (default 5) -> results/sensitivity.md.
-## Each point is results/sensitivity/<name>=<value>/<test>/seed<N>/; the names are those of
-## analysis/multiseed.py SWEEP_DEFAULTS, the parameters the batch runner's set:= overrides.
-SWEEP = reward_k=0.6:/*/statemessagemanagement/reward_k=0.6 reward_k=0.9:/*/statemessagemanagement/reward_k=0.9 \
-  relay_threshold=1.0:/*/statemessagemanagement/relay_threshold=1.0 relay_threshold=5.0:/*/statemessagemanagement/relay_threshold=5.0 \
-  max_queue=5:/globalsync/max_queue=5 max_queue=80:/globalsync/max_queue=80 \
-  max_loss=0.2:/globalsync/max_loss=0.2 max_loss=0.8:/globalsync/max_loss=0.8 \
-  bid_period=5.0:/biddingstate/bid_period=5.0 bid_period=30.0:/biddingstate/bid_period=30.0 \
-  state_rate=0.5:/*/localstatemessage/state_rate=0.5,/*/statemessagemanagement/send_rate=0.5 \
-  state_rate=2.0:/*/localstatemessage/state_rate=2.0,/*/statemessagemanagement/send_rate=2.0
+## Each point is results/sensitivity/<name>=<value>/<test>/seed<N>/; the points are those of
+## config/sweeps/sensitivity.yaml (names as analysis/multiseed.py SWEEP_DEFAULTS), the parameters
+## the batch runner's set:= overrides. A rerun skips the seeds already done (SWEEP_OPTS=fresh:=true: all).
+# The scenario arguments and JOBS of every sweep target (ENGINE=dask SCHEDULER=tcp://HOST:8786 to
+# run on a Dask cluster, docs/many-machines.md).
+ENGINE ?= local
+SCHEDULER ?=
+SWEEP_OPTS ?=
+SWEEP_ENGINE = jobs:=$(JOBS) engine:=$(ENGINE) $(if $(SCHEDULER),scheduler:=$(SCHEDULER)) $(SWEEP_OPTS)
+SWEEP_ARGS = agents:=$(AGENTS) mission:=$(MISSION) time_limit:=$(TIME_LIMIT) $(SWEEP_ENGINE)
 sensitivity: setup
 	@$(CHECK_COUNTS)
-	@source build/setup.bash && set -f && start=$$(date +%s) && rm -rf results/sensitivity && \
-	for t in test2 test4; do \
-	  rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SENS_SEEDS) - 1)) \
-	    out:=results/sensitivity/default/$$t $(BATCH_ARGS) || echo "sensitivity: default $$t: status $$?"; \
-	  for point in $(SWEEP); do \
-	    rosrun adaptive_autonomy batch channel:=$$t seeds:=0-$$(($(SENS_SEEDS) - 1)) set:=$${point#*:} \
-	      out:=results/sensitivity/$${point%%:*}/$$t $(BATCH_ARGS) || echo "sensitivity: $${point%%:*} $$t: status $$?"; \
-	  done; \
-	done && rosrun adaptive_autonomy summarise_seeds --sensitivity results/sensitivity results/sensitivity.md \
-	  && echo "sensitivity: $$(( $$(date +%s) - start )) s wall; table at results/sensitivity.md"
+	@source build/setup.bash && start=$$(date +%s) && \
+	rosrun adaptive_autonomy sweep config/sweeps/sensitivity.yaml out:=results/sensitivity \
+	  seeds:=0-$$(($(SENS_SEEDS) - 1)) $(SWEEP_ARGS) || echo "sensitivity: sweep status $$?"; \
+	echo "sensitivity: $$(( $$(date +%s) - start )) s wall; table at results/sensitivity.md"
 
-## Improved mode: the faithful mode, each option alone and `mode:=improved`, Tests 1-4 (batch, IMPROVED_SEEDS
-## seeds each, JOBS workers) -> results/improved/table.md, and into results/summary.md when `make
+## Improved mode: the faithful mode, each option alone and `mode:=improved`, Tests 1-4 (sweep
+## config/sweeps/improved.yaml, IMPROVED_SEEDS seeds each, JOBS workers) -> results/improved/table.md, and into results/summary.md when `make
 ## reproduce` has run. Long (about an hour of CPU at 20 seeds); not in `make test`.
 IMPROVED_SEEDS ?= 0-19
 improved: setup
-	@source build/setup.bash && SEEDS=$(IMPROVED_SEEDS) OUT=results/improved EXTRA=1 JOBS=$(JOBS) scripts/improved_table
+	@source build/setup.bash && rosrun adaptive_autonomy sweep config/sweeps/improved.yaml out:=results/improved \
+	  seeds:=$(IMPROVED_SEEDS) $(SWEEP_ENGINE) \
+	  || echo "improved: sweep status $$?"; cat results/improved/table.md
 	@if [ -d results/test1/seeds ]; then source build/setup.bash && rosrun adaptive_autonomy summarise_seeds -q results \
 	  && echo "improved: table added to results/summary.md"; fi
 
 ## The fault table (owner liveness): Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
-## vs RECOVERY, FAULT_SEEDS seeds each (default 20), batch runtime -> results/faults/faults.md.
+## vs RECOVERY, FAULT_SEEDS seeds each (default 20), sweep config/sweeps/faults.yaml -> results/faults/faults.md.
 FAULT_SEEDS ?= 20
 faults: setup
-	@source build/setup.bash && scripts/faults_table seeds:=0-$$(($(FAULT_SEEDS) - 1)) jobs:=$(JOBS) time_limit:=1500 out:=results/faults
+	@source build/setup.bash && rosrun adaptive_autonomy sweep config/sweeps/faults.yaml out:=results/faults \
+	  seeds:=0-$$(($(FAULT_SEEDS) - 1)) $(SWEEP_ENGINE) \
+	  || echo "faults: sweep status $$?"; cat results/faults/faults.md
 
 ## The wire-format tables: packet sizes of both codecs (also into summary.md), Test 2 ros vs
 ## compact+auth, rounding, intruder and selfish agents over WIRE_SEEDS seeds (default 10), batch

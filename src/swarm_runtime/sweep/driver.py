@@ -21,7 +21,7 @@ class Progress(object):
     """A tqdm bar on a terminal (done/total, failed, elapsed, ETA); else one line every 10 s."""
 
     def __init__(self, total, done, stream=sys.stderr):
-        self.total, self.done, self.failed = total, done, 0
+        self.total, self.done, self.initial_done, self.failed = total, done, done, 0
         self.stream, self.start, self.last = stream, time.monotonic(), time.monotonic()
         self.bar = None
         if stream.isatty():
@@ -59,10 +59,6 @@ class Progress(object):
         if self.bar is not None:
             self.bar.close()
 
-    @property
-    def initial_done(self):
-        return getattr(self, '_initial', 0)
-
 
 def run(sweep, screen=sys.stdout):
     """Run a checked Sweep (spec.load); returns the exit status."""
@@ -81,7 +77,7 @@ def run(sweep, screen=sys.stdout):
 
 def _run_locked(sweep, out, screen):
     s = sweep.settings
-    store.clean_partials(out)
+    store.clean_partials(out, sweep.tasks)
     commit = store.commit()
     todo, statuses, analysis_failed = [], [], False
     for task in sweep.tasks:
@@ -95,7 +91,6 @@ def _run_locked(sweep, out, screen):
                  % (sweep.name, len(sweep.points), len(sweep.tasks), len(todo), len(sweep.tasks) - len(todo), out))
     screen.flush()
     progress = Progress(len(sweep.tasks), len(sweep.tasks) - len(todo))
-    progress._initial = progress.done
     engine = None
     interrupted = lost = False
     try:
@@ -136,7 +131,7 @@ def _run_locked(sweep, out, screen):
         if engine is not None:
             engine.close(interrupted=interrupted or lost)
     if interrupted:
-        store.clean_partials(out)
+        store.clean_partials(out, sweep.tasks)
         sys.stderr.write('sweep: interrupted; %d of %d seed(s) have complete folders in %s\n'
                          % (len(statuses), len(sweep.tasks), out))
         return INTERRUPTED

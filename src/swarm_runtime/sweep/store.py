@@ -107,13 +107,16 @@ def write_seed(out, task, result, config_hash):
     return rec
 
 
-def clean_partials(out):
-    """Remove folders a killed client left aside (never a complete seed folder)."""
-    for folder, dirs, _files in os.walk(out):
-        for d in list(dirs):
-            if d.startswith('.') and ('.partial-' in d or '.old-' in d):
-                shutil.rmtree(os.path.join(folder, d), ignore_errors=True)
-                dirs.remove(d)
+def clean_partials(out, tasks):
+    """Remove what a killed client left aside in the tasks' folders (never a complete seed folder)."""
+    for parent in sorted({os.path.dirname(os.path.join(out, t['folder'])) for t in tasks}):
+        try:
+            names = os.listdir(parent)
+        except OSError:
+            continue
+        for d in names:
+            if d.startswith('.seed') and ('.partial-' in d or '.old-' in d):
+                shutil.rmtree(os.path.join(parent, d), ignore_errors=True)
 
 
 def write_seeds_json(out, sweep):
