@@ -543,7 +543,8 @@ def main(argv=None):
 
 # ---------------------------------------------------------------------------- sensitivity
 
-# The one-at-a-time sweep of `make sensitivity` (the Makefile runs it; names must match).
+# The parameters of `make sensitivity` (config/sweeps/sensitivity.yaml names its points <name>=<value>;
+# the names must match): what each is and its value in the default configuration, for the table.
 # name -> (what it is, the value of the default configuration)
 SWEEP_DEFAULTS = {'reward_k': ('trust reward K (state_sync.yaml)', 0.75),
                   'relay_threshold': ('relay threshold [s] (state_sync.yaml)', 2.0),

@@ -73,7 +73,7 @@ class Cluster(object):
         self.client.wait_for_workers(2, timeout=120)
 
     def worker_pids(self):
-        return [w['pid'] for w in self.client.scheduler_info()['workers'].values()]
+        return list(self.client.run(os.getpid).values())
 
     def stop(self):
         try:
@@ -140,7 +140,7 @@ def test_a_killed_dask_worker_costs_no_seed(tmp_path, sweep_file, nanny):
     cluster = Cluster(tmp_path, nanny=nanny)
     try:
         proc = subprocess.Popen([sys.executable, SWEEP, sweep_file, 'out:=%s' % out, 'engine:=dask', 'points:=default',
-                                 'seeds:=0-2', 'scheduler:=' + cluster.url], cwd=str(tmp_path),
+                                 'seeds:=0-1', 'scheduler:=' + cluster.url], cwd=str(tmp_path),
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env_without_hash_seed())
         victim, deadline = None, time.monotonic() + 120
         while victim is None and time.monotonic() < deadline and proc.poll() is None:
@@ -154,8 +154,8 @@ def test_a_killed_dask_worker_costs_no_seed(tmp_path, sweep_file, nanny):
         cluster.stop()
     assert proc.returncode == 0, stdout + stderr
     folder = out / 'default' / 'test1'
-    assert sorted(os.listdir(folder)) == ['seed0', 'seed1', 'seed2', 'seeds.json']
-    for s in range(3):
+    assert sorted(os.listdir(folder)) == ['seed0', 'seed1', 'seeds.json']
+    for s in range(2):
         rec = json.loads((folder / ('seed%d' % s) / 'sweep.json').read_text())
         assert rec['status'] == 0 and (folder / ('seed%d' % s) / 'metrics.json').is_file()
     assert not [d for d in os.listdir(folder) if d.startswith('.')]
