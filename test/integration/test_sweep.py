@@ -159,3 +159,23 @@ def test_a_killed_dask_worker_costs_no_seed(tmp_path, sweep_file, nanny):
         rec = json.loads((folder / ('seed%d' % s) / 'sweep.json').read_text())
         assert rec['status'] == 0 and (folder / ('seed%d' % s) / 'metrics.json').is_file()
     assert not [d for d in os.listdir(folder) if d.startswith('.')]
+
+
+def test_ctrl_c_leaves_only_complete_folders(tmp_path, sweep_file):
+    out = tmp_path / 'out'
+    proc = subprocess.Popen([sys.executable, SWEEP, sweep_file, 'out:=%s' % out, 'jobs:=2'], cwd=str(tmp_path),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            env=env_without_hash_seed())
+    first, deadline = out / 'default' / 'test1' / 'seed0' / 'sweep.json', time.monotonic() + 200
+    while not first.is_file() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.1)   # polling for the first folder; not a stand-in for synchronisation
+    os.killpg(proc.pid, signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and 'sweep: interrupted' in stderr, stdout + stderr
+    for folder, dirs, files in os.walk(out):
+        assert not [d for d in dirs if d.startswith('.')]
+        if os.path.basename(folder).startswith('seed'):
+            assert 'sweep.json' in files and 'metrics.json' in files
+    seeds = [d for d in os.listdir(out / 'default' / 'test1') if d.startswith('seed')]
+    assert 'seed0' in seeds
+    assert not (out / 'summary.md').exists()
