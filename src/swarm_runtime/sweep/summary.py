@@ -84,7 +84,9 @@ def claims_summary(sweep):
     """analysis.multiseed's summary of Tests 1-4 (OUT/summary.md, summary.json, box plots)."""
     s = sweep.settings
     only = {t: set(sweep.points[p]['seeds']) for p in sweep.points for t in sweep.points[p]['tests']}
-    return multiseed.summarise(s['out'], tests=tuple(t for t in multiseed.TESTS if t in only), only=only)
+    rel = os.path.relpath(s['out'])
+    root = rel if not rel.startswith('..') else s['out']   # as `summarise_seeds results` names the seeds
+    return multiseed.summarise(root, tests=tuple(t for t in multiseed.TESTS if t in only), only=only)
 
 
 def tables(sweep):
