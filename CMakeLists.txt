@@ -9,6 +9,7 @@ add_message_files(FILES
   Bid.msg
   ChannelStats.msg
   Conflict.msg
+  Consensus.msg
   FaultEvent.msg
   IdStamp.msg
   IdStampArray.msg
@@ -30,6 +31,7 @@ set(NODE_SCRIPTS
   nodes/agent
   nodes/auction
   nodes/authority
+  nodes/cbba
   nodes/bidding
   nodes/batch
   nodes/biddingstate

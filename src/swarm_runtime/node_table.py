@@ -38,6 +38,11 @@ An entry (``Node``):
   option     a launch argument that must be true for the node to run (an observer such as the
              visualizer: not required, and the clock does not wait for it); None = always runs.
              Global nodes only (a launch element takes one condition)
+  allocation the task allocator the node belongs to: 'thesis' (bidding, auction, authority) or
+             'cbba' (the cbba node), chosen per scenario by the parameter ``allocation``
+             (config/cbba.yaml, set by a mode file: ``allocation_of``); None = every scenario.
+             The launch files (and config/nodes.yaml) hold the thesis's node set; the batch
+             runtime builds the other (``nodes_param(allocation)``)
 
 The order of ``NODES`` is the build order of the batch runtime (every agent's nodes in table
 order), which fixes the order of its events: reordering entries changes the bags.
@@ -56,17 +61,20 @@ import textwrap
 
 from swarm_runtime.launch_args import package_dir
 
-Node = collections.namedtuple('Node', 'cls runs config screen publishes uses option')
+Node = collections.namedtuple('Node', 'cls runs config screen publishes uses option allocation')
 RUNS = ('global', 'agent', 'robot', 'base')
 CLOCK = 'clock'
+ALLOCATIONS = ('thesis', 'cbba')   # the first is the default (and the launch files' node set)
 
 
-def _node(cls, runs, config=(), screen=False, publishes=(), uses=None, option=None):
+def _node(cls, runs, config=(), screen=False, publishes=(), uses=None, option=None, allocation=None):
     if runs not in RUNS:
         raise ValueError('runs %r: not one of %s' % (runs, ', '.join(RUNS)))
     if option and runs != 'global':   # a launch element takes one condition: is_base or the option
         raise ValueError('option %r: only a global node can have one' % option)
-    return Node(cls, runs, tuple(config), screen, tuple(publishes), dict(uses or {}), option)
+    if allocation not in (None,) + ALLOCATIONS:
+        raise ValueError('allocation %r: not one of %s' % (allocation, ', '.join(ALLOCATIONS)))
+    return Node(cls, runs, tuple(config), screen, tuple(publishes), dict(uses or {}), option, allocation)
 
 
 MISSION = ['mission.yaml']
@@ -88,10 +96,13 @@ NODES = {
     'movetogoal': _node('swarm_main.nodes.movetogoal:MoveToGoal', 'robot'),
     'taskfeed': _node('task_allocation.nodes.taskfeed:TaskFeed', 'base', MISSION, screen=True,
                       publishes=['task']),
-    'bidding': _node('task_allocation.nodes.bidding:Bidding', 'robot', MISSION),
-    'auction': _node('task_allocation.nodes.auction:Auction', 'agent', MISSION, publishes=['bid']),
+    'bidding': _node('task_allocation.nodes.bidding:Bidding', 'robot', MISSION, allocation='thesis'),
+    'auction': _node('task_allocation.nodes.auction:Auction', 'agent', MISSION, publishes=['bid'],
+                     allocation='thesis'),
     'authority': _node('task_allocation.nodes.authority:Authority', 'agent', MISSION,
-                       publishes=['taskstatus']),
+                       publishes=['taskstatus'], allocation='thesis'),
+    'cbba': _node('task_allocation.nodes.cbba:CbbaNode', 'agent', MISSION + ['cbba.yaml'],
+                  publishes=['consensus', 'taskstatus'], allocation='cbba'),
     'execution': _node('task_allocation.nodes.execution:Execution', 'robot', MISSION),
     'swarmfollow': _node('swarm_main.nodes.swarmfollow:SwarmFollow', 'robot', MISSION),
     'monitor': _node('task_allocation.nodes.monitor:Monitor', 'base', MISSION, screen=True),
@@ -109,11 +120,30 @@ def runs_at(name, kind):
     return runs == kind or (runs == 'agent' and kind in ('robot', 'base'))
 
 
-def nodes_param():
-    """The value of ``/scenario/nodes`` (config/nodes.yaml): {'robot': [...], 'base': [...],
-    'global': [...]} in table order, every node that always runs except the clock."""
-    return {kind: [n for n, e in NODES.items() if runs_at(n, kind) and e.option is None and n != CLOCK]
+def in_allocation(name, allocation=ALLOCATIONS[0]):
+    """True if node ``name`` runs with task allocator ``allocation``."""
+    return NODES[name].allocation in (None, allocation)
+
+
+def nodes_param(allocation=ALLOCATIONS[0]):
+    """The value of ``/scenario/nodes`` (config/nodes.yaml for the thesis's allocation):
+    {'robot': [...], 'base': [...], 'global': [...]} in table order, every node that always runs
+    with ``allocation`` except the clock."""
+    return {kind: [n for n, e in NODES.items() if runs_at(n, kind) and e.option is None and n != CLOCK
+                   and in_allocation(n, allocation)]
             for kind in ('robot', 'base', 'global')}
+
+
+def allocation_of(overlay):
+    """The allocator of a scenario: ``overlay`` (the mode file's mapping, {} for faithful) over
+    config/cbba.yaml's default; ValueError naming a bad value."""
+    import yaml
+    with open(os.path.join(PACKAGE_DIR, 'config', 'cbba.yaml')) as f:
+        value = (yaml.safe_load(f) or {}).get('allocation', ALLOCATIONS[0])
+    value = overlay.get('allocation', value)
+    if value not in ALLOCATIONS:
+        raise ValueError('parameter allocation: %r is not one of %s' % (value, ', '.join(ALLOCATIONS)))
+    return value
 
 
 def config_files(name):
@@ -129,8 +159,13 @@ def shared_config(name):
 
 def publisher_of():
     """{out/ topic: the node that publishes it in each agent} (globalsync waits at start-up for
-    the subscriptions whose publisher the scenario runs)."""
-    return {t: n for n, e in NODES.items() for t in e.publishes}
+    the subscriptions whose publisher the scenario runs); a topic of two allocators' nodes
+    (taskstatus) names the first in the table."""
+    out = {}
+    for n, e in NODES.items():
+        for t in e.publishes:
+            out.setdefault(t, n)
+    return out
 
 
 def screen_nodes():
@@ -186,8 +221,9 @@ def _node_xml(name):
 
 
 def region_lines(region):
-    """The lines (unindented) of launch region ``region``."""
-    agent_nodes = [n for n, e in NODES.items() if e.runs != 'global']
+    """The lines (unindented) of launch region ``region`` (the thesis's allocation: the live
+    launch runs no other)."""
+    agent_nodes = [n for n, e in NODES.items() if e.runs != 'global' and in_allocation(n)]
     if region == 'global nodes':
         return [line for n, e in NODES.items() if e.runs == 'global' for line in _node_xml(n)]
     if region == 'node layout':
@@ -244,7 +280,8 @@ RUNS_TEXT = {'global': 'once', 'agent': 'every agent', 'robot': 'robots', 'base'
 
 def _runs_text(name):
     entry = NODES[name]
-    return RUNS_TEXT[entry.runs] + (', with `%s:=true`' % entry.option if entry.option else '')
+    text = RUNS_TEXT[entry.runs] + (', with `%s:=true`' % entry.option if entry.option else '')
+    return text + (', with `allocation: %s`' % entry.allocation if entry.allocation else '')
 
 
 def module_doc(name):

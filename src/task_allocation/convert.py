@@ -61,3 +61,28 @@ def receive_task(tasking, drops, msg):
         tasking.on_task(*task_args(msg))
     except (ValueError, TypeError, AttributeError) as err:
         drops.drop('task: %s' % err)
+
+
+def consensus_msg(m):
+    """A task_allocation.cbba.Message -> adaptive_autonomy/Consensus."""
+    from adaptive_autonomy.msg import Consensus
+    tasks = sorted(m.winners)
+    agents = sorted(m.times)
+    return Consensus(sender=m.sender, stamp=stamp(m.stamp), tasks=tasks, bids=[m.bids[t] for t in tasks],
+                     winners=[m.winners[t] or '' for t in tasks], done=sorted(m.done),
+                     agents=agents, times=[stamp(m.times[a]) for a in agents])
+
+
+def consensus_record(msg):
+    """adaptive_autonomy/Consensus -> task_allocation.cbba.Message; ValueError if the lists do not
+    pair up or a task is listed twice (the rest is cbba.check_message's)."""
+    from task_allocation.cbba import BAD_LENGTHS, DUPLICATE_TASK, Message
+    tasks, bids, winners = list(msg.tasks), list(msg.bids), list(msg.winners)
+    agents, times = list(msg.agents), list(msg.times)
+    if len(tasks) != len(bids) or len(tasks) != len(winners) or len(agents) != len(times):
+        raise ValueError(BAD_LENGTHS)
+    if len(set(tasks)) != len(tasks) or len(set(agents)) != len(agents):
+        raise ValueError(DUPLICATE_TASK)
+    return Message(str(msg.sender), float(msg.stamp.to_sec()), {int(t): float(y) for t, y in zip(tasks, bids)},
+                   {int(t): (str(w) or None) for t, w in zip(tasks, winners)}, frozenset(int(t) for t in msg.done),
+                   {str(a): float(t.to_sec()) for a, t in zip(agents, times)})

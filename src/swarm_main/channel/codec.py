@@ -48,6 +48,13 @@ Sizes with auth on (hdr 1 + seq 2 + tag 4 = 7 B overhead): State 32 B, Statestam
 (27 B for 4 agents), Trust 8 + 2n B (14 B for 3 entries), Bid 16 B, TaskStatus 19 B, Task
 29 + 2 x children B. Without auth 6 B less each.
 
+Consensus (CBBA, only when ``allocation: cbba`` relays it): stamp 3, then per task id 2 + bid 4
+(float32: time-discounted bids reach 1e-13 late in a mission, below float16's range) + winner
+1 (255 = none) = **7 B per task**, per completed task 1 (its index in the task list), per agent
+of the timestamps index 1 + stamp 3 = **4 B per agent**, and 3 count bytes: 7 + 7 T + D + 4 A B
+without auth (24 open tasks, 4 agents: 191 B; on a modem channel it spans several frames of one
+packet). The ROS serialisation: 41 + 18 T + 4 D + 18 A B with 6-letter names (24 tasks: 545 B).
+
 When rounding can change a decision:
 * A PageRank comparison (the authority check: the higher authority wins) can change only if the
   two authorities differ by less than 2 x 1.5e-5 (each is rounded once); a tie created by
@@ -75,11 +82,11 @@ import struct
 import genpy
 from geometry_msgs.msg import Point
 
-from adaptive_autonomy.msg import Bid, IdStamp, IdStampArray, IdVal, IdValArray, StateRelay, Task, TaskStatus
+from adaptive_autonomy.msg import Bid, Consensus, IdStamp, IdStampArray, IdVal, IdValArray, StateRelay, Task, TaskStatus
 from swarm_runtime import checks
 
 # Type codes (3 bits of hdr), by relayed topic name (config/channel.yaml's topics).
-TYPES = ('state', 'statestamp', 'TrustTable', 'bid', 'taskstatus', 'task')
+TYPES = ('state', 'statestamp', 'TrustTable', 'bid', 'taskstatus', 'task', 'consensus')
 MAX_AGENTS = 32          # 5 bits of hdr
 TIME_RES = 0.01          # s per unit of a stamp
 POS_RES = 0.01           # m per unit of a coordinate
@@ -97,6 +104,8 @@ BAD_INDEX = 'agent index outside the roster'
 BAD_STATUS = 'unknown status code'
 BAD_TOPIC = 'topic not relayed'
 NOT_ENCODABLE = 'value not encodable'
+BAD_ENTRY = 'entry index outside the list'
+NO_WINNER = 255          # Consensus winner index: none
 UNKNOWN_NAME = 'agent name not in the roster'
 
 
@@ -409,11 +418,52 @@ class Codec(object):
         return Task(sender=sender, id=tid, stamp=t, parent=parent, children=children, metatask=bool(flags),
                     weight=weight, position=pos)
 
+    def _enc_consensus(self, w, m):
+        w.stamp(_sec(m.stamp))
+        if not len(m.tasks) == len(m.bids) == len(m.winners) or len(m.agents) != len(m.times):
+            raise Rejected(NOT_ENCODABLE, 'list lengths')
+        w.u8(len(m.tasks), 'count')
+        for task, bid, winner in zip(m.tasks, m.bids, m.winners):
+            w.u16(int(task), 'task id')
+            w.raw('f', _finite(bid, 'bid'))
+            w.u8(NO_WINNER if winner == '' else self.index(winner), 'winner')
+        position = {int(t): n for n, t in enumerate(m.tasks)}
+        w.u8(len(m.done), 'count')
+        for task in m.done:
+            if int(task) not in position:
+                raise Rejected(NOT_ENCODABLE, 'completed task %r not listed' % (task,))
+            w.u8(position[int(task)], 'entry')
+        w.u8(len(m.agents), 'count')
+        for agent, t in zip(m.agents, m.times):
+            w.name(agent)
+            w.stamp(_sec(t))
+
+    def _dec_consensus(self, r, sender, _now):
+        t = r.stamp()
+        tasks, bids, winners = [], [], []
+        for _ in range(r.u8()):
+            tasks.append(r.u16())
+            bids.append(r.raw('f', 4))
+            index = r.u8()
+            winners.append('' if index == NO_WINNER else self.name(index))
+        done = []
+        for _ in range(r.u8()):
+            index = r.u8()
+            if index >= len(tasks):
+                raise Rejected(BAD_ENTRY, str(index))
+            done.append(tasks[index])
+        agents, times = [], []
+        for _ in range(r.u8()):
+            agents.append(r.name())
+            times.append(r.stamp())
+        return Consensus(sender=sender, stamp=t, tasks=tasks, bids=bids, winners=winners, done=done,
+                         agents=agents, times=times)
+
 
 # The field that names the transmitter, per type, for a ROS-serialised body (auth checks that
 # it matches the authenticated transmitter); None: the field is an originator a relay keeps.
 TRANSMITTER_FIELD = {'state': 'sender', 'statestamp': 'sender', 'TrustTable': 'id', 'task': 'sender',
-                     'bid': None, 'taskstatus': None}
+                     'bid': None, 'taskstatus': None, 'consensus': 'sender'}
 
 
 def ros_bytes(msg):

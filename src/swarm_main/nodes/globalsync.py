@@ -62,7 +62,7 @@ from swarm_main.channel.wire import CODECS, Wire
 # above: swarm_runtime.node_table.publisher_of(), which test_node_table checks this against).
 PUBLISHER_OF = {'state': 'statemessagemanagement', 'statestamp': 'statemessagemanagement',
                 'TrustTable': 'trusttimespagerank', 'bid': 'auction', 'taskstatus': 'authority',
-                'task': 'taskfeed'}
+                'task': 'taskfeed', 'consensus': 'cbba'}
 
 
 def message_class(type_name):

@@ -30,7 +30,7 @@ class LocalStateMessage(object):
         # BASE has no vehicle, so nobody publishes its odom, plan or battery.
         simulated = not is_base and 'vehicle_simulator' in nodes['global']
         ctx.subscribe('odom', Odometry, self.on_odom, queue_size=1, required=simulated)
-        ctx.subscribe('plan', Int32, self.on_plan, queue_size=1, required=not is_base and 'bidding' in nodes['robot'])
+        ctx.subscribe('plan', Int32, self.on_plan, queue_size=1, required=not is_base and ('bidding' in nodes['robot'] or 'cbba' in nodes['robot']))
         ctx.subscribe('battery', Int32, self.on_battery, queue_size=1, required=simulated)
         self.pub = ctx.publisher('state', StateRelay, queue_size=1)
         ctx.timer(1.0 / ctx.param('~state_rate', low=0.0, low_open=True), self.on_timer)

@@ -116,7 +116,13 @@ def scenario_tree(args, package_dir=PACKAGE_DIR):
     tree.set('/robot_count', conv['agents'])
     scenario = load_yaml(os.path.join(config, 'scenario.yaml'))
     tree.load('/', scenario)
-    nodes_param = node_table.nodes_param()
+    mode = str(args.get('mode', 'faithful'))
+    overlay = {}
+    if mode != 'faithful':      # the improved preset or one option's overlay (swarm_runtime.options)
+        overlay = load_yaml(mode if mode.endswith('.yaml') else os.path.join(config, 'improved.yaml'))
+    # the node set follows the allocator (node_table.allocation_of); the thesis's is nodes.yaml's
+    allocation = node_table.allocation_of(overlay)
+    nodes_param = node_table.nodes_param(allocation)
     tree.load('/scenario/nodes', nodes_param)
     tree.load('/scenario/diagnostics', load_yaml(os.path.join(config, 'diagnostics.yaml')))
     for key in ('channel', 'seed', 'speed', 'mission', 'time_limit'):
@@ -127,9 +133,8 @@ def scenario_tree(args, package_dir=PACKAGE_DIR):
     tree.set('/scenario/recovery', convert_value(str(args.get('recovery', 'false'))))
     tree.set('/scenario/runtime', 'batch')   # the report says so; speed and step have no effect
     tree.set('/scenario/mode', conv.get('mode', 'faithful'))
-    mode = str(args.get('mode', 'faithful'))
-    if mode != 'faithful':      # the improved preset or one option's overlay (swarm_runtime.options)
-        tree.load('/scenario/improved', load_yaml(mode if mode.endswith('.yaml') else os.path.join(config, 'improved.yaml')))
+    if mode != 'faithful':
+        tree.load('/scenario/improved', overlay)
     for node in [node_table.CLOCK] + nodes_param['global']:
         for f in node_table.config_files(node):
             tree.load('/' + node, load_yaml(os.path.join(config, f)))
@@ -138,6 +143,8 @@ def scenario_tree(args, package_dir=PACKAGE_DIR):
     tree.set('/clock/duration', conv['duration'])
     tree.set('/clock/wait_for_registered', ['/record'] if args.get('bag') else [])
     tree.load('/globalsync', load_yaml(channel_file(str(args['channel']), package_dir)))
+    if allocation == 'cbba':    # relayed only when CBBA runs: the thesis's topic set stays as it is
+        tree.set('/globalsync/topics/consensus', 'adaptive_autonomy/Consensus')
     tree.set('/globalsync/seed', conv['seed'])
     # the wire format, as scenario.launch sets it (empty codec/auth = channel.yaml's)
     for key in ('codec', 'auth'):
