@@ -511,3 +511,37 @@ def health(verdict, links, causes_total, pagerank, floor, completions_, monitor,
             'pagerank_floor_since': floor_since,
             'recorder_missing': missing, 'recorder_missing_total': lost_total,
             'monitor_disagreements': disagree, 'warnings': warnings}
+
+
+def holdings(taskstatus, robots, simple=None):
+    """How robots held tasks, from each robot's own ``taskstatus`` topic: a robot holds a task
+    from a record there that assigns it to itself until one that assigns it elsewhere, releases
+    it or completes it (anyone's completion ends every holding). Returns {'held_by_two': tasks
+    held by two or more robots at the same time at some point, 'first_complete_allocation':
+    the first time every simple task (``simple``; None = every task seen) was held or completed,
+    None if never}."""
+    holding = {}          # task -> set of robots holding it now
+    done = set()
+    ever_two = set()
+    seen = set()
+    first = None
+    wanted = set(simple) if simple is not None else None
+    for r in sorted(taskstatus, key=lambda r: r['t']):
+        if r['agent'] not in robots:
+            continue
+        task, agent = r['task'], r['agent']
+        seen.add(task)
+        held = holding.setdefault(task, set())
+        if r['status'] == 'completed':
+            done.add(task)
+            held.clear()
+        elif r['status'] == 'assigned' and r['owner'] == agent and task not in done:
+            held.add(agent)
+            if len(held) > 1:
+                ever_two.add(task)
+        else:
+            held.discard(agent)
+        target = wanted if wanted is not None else seen
+        if first is None and target and all(t in done or holding.get(t) for t in target):
+            first = r['t']
+    return {'held_by_two': sorted(ever_two), 'first_complete_allocation': first}

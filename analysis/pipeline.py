@@ -154,6 +154,7 @@ def compute(run, dt=1.0):
         'trust_bps_per_agent': packets.get('Trust', {}).get('bps_per_link'),
         'mission': metrics.mission_table(run.taskstatus, run.robots, robot_odom),
         'completions': completions,
+        'holdings': derived.holdings(run.taskstatus, run.robots, simple),
         'monitor': monitor,
         'verdict_mission_time': derived.verdict_mission_time(verdict['text']),
         'links': metrics.link_table(run.channel_links),

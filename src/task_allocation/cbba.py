@@ -34,7 +34,8 @@ whose marginal is the thesis's bid; it is not monotone (a bid can be negative), 
 gains are never bid and the cap above enforces diminishing gains.
 
 Completion is final: ``complete(j, by)`` fixes ``z[j] = by`` and takes ``j`` out of every
-bundle; consensus messages carry the completed tasks they know, so a robot that missed the
+bundle but its completer's, where it stays as a fixed start of the path (scores use one anchor,
+the robot's position and time at its first build, so its remaining bids do not change); consensus messages carry the completed tasks they know, so a robot that missed the
 TaskStatus learns it there too. ``forget_winner(agent)`` (recovery: a lost winner) resets every
 open task won by ``agent`` and ignores it as a winner until ``heard_again``.
 """
@@ -45,6 +46,7 @@ from task_allocation import planning
 
 UPDATE, RESET, LEAVE = 'update', 'reset', 'leave'
 SCORES = ('discounted', 'utility')
+ALLOCATIONS = ('thesis', 'cbba')   # swarm_runtime.node_table.ALLOCATIONS (a layer above) checks they match
 
 # Reasons for dropping a received consensus message (counted by the node).
 BAD_SENDER = 'unknown sender'
@@ -178,15 +180,16 @@ class Score(object):
             return planning.greedy_plan(anchor[0], {t: tasks[t] for t in path}, self.min_distance)[0]
         return list(path)
 
-    def marginal(self, anchor, path, task, tasks, base=None):
-        """(gain, new path): the best insertion of ``task`` into ``path`` (earliest place on ties);
-        ``base``: the score of ``path`` if known."""
+    def marginal(self, anchor, path, task, tasks, base=None, start=0):
+        """(gain, new path): the best insertion of ``task`` into ``path`` at place ``start`` or
+        later (the places before are tasks done already; earliest place on ties); ``base``: the
+        score of ``path`` if known."""
         base = self.value(anchor, path, tasks) if base is None else base
         if self.kind == 'utility':
             new = self.order(anchor, list(path) + [task], tasks)
             return self.value(anchor, new, tasks) - base, new
         best = None
-        for n in range(len(path) + 1):
+        for n in range(start, len(path) + 1):
             new = list(path[:n]) + [task] + list(path[n:])
             gain = self.value(anchor, new, tasks) - base
             if best is None or gain > best[0]:
@@ -210,6 +213,8 @@ class Cbba(object):
         self.s = {}
         self.done = {}                    # task -> completer
         self.bundle, self.path = [], []
+        self.tasks = {}                   # the tasks of the last build: {task: (position, value)}
+        self.own_done = {}                # tasks this agent completed, as in self.tasks
         self.ignored = set()              # lost winners (recovery)
         self.lost = []                    # tasks cut from the bundle by the last receive
 
@@ -236,15 +241,20 @@ class Cbba(object):
             return False
         old = [(t, self.y[t]) for t in self.bundle]
         mine = set(self.bundle)
+        tasks = dict(tasks)
+        tasks.update(self.own_done)       # done by this robot: on its path for good
         bundle, bids, path = [], {}, []
         while not self.limit or len(bundle) < self.limit:
             cap = bids[bundle[-1]] if bundle else math.inf
             base = self.score.value(anchor, path, tasks)
+            # an open task goes after the last task done (the robot has been there already)
+            start = max([n + 1 for n, t in enumerate(path) if t in self.own_done], default=0)
             best = None
             for task in sorted(tasks):
-                if task in bids or task in self.done:
+                if task in bids or (task in self.done and task not in self.own_done):
                     continue
-                gain, new = self.score.marginal(anchor, path, task, tasks, base)
+                first = 0 if task in self.own_done else start
+                gain, new = self.score.marginal(anchor, path, task, tasks, base, first)
                 bid = min(gain, cap)
                 if not bid > 0.0:
                     continue
@@ -258,12 +268,13 @@ class Cbba(object):
             bid, task, path = best
             bundle.append(task)
             bids[task] = bid
-        for task in mine - set(bids):
+        for task in mine - set(bids) - set(self.done):
             self.y[task], self.z[task] = 0.0, None
         for task, bid in bids.items():
             self.y[task], self.z[task] = bid, self.me
         self.bundle = bundle
         self.path = self.score.order(anchor, path, tasks)
+        self.tasks = tasks
         return [(t, self.y[t]) for t in self.bundle] != old
 
     # -- phase 2 ---------------------------------------------------------------------------------
@@ -308,11 +319,11 @@ class Cbba(object):
         """Cut the bundle at its first task this agent no longer wins; reset the later ones it held."""
         for n, task in enumerate(self.bundle):
             if self.z.get(task) != self.me:
-                cut = self.bundle[n:]
+                cut = [t for t in self.bundle[n:] if t not in self.own_done]
                 for later in cut[1:]:
                     if self.z.get(later) == self.me:
                         self.y[later], self.z[later] = 0.0, None
-                self.bundle = self.bundle[:n]
+                self.bundle = [t for t in self.bundle if t not in cut]
                 self.path = [t for t in self.path if t not in cut]
                 return cut
         return []
@@ -320,10 +331,15 @@ class Cbba(object):
     # -- mission events --------------------------------------------------------------------------
 
     def complete(self, task, by):
-        """Task ``task`` was completed by ``by``: final, out of every bundle."""
+        """Task ``task`` was completed by ``by``: final, out of every other bundle. In this
+        agent's own bundle and path it stays, with its bid, as a task done: later bids are
+        still scored along the path through it, so they do not change because it is done."""
         self.done[task] = by
         self.z[task] = by
         self.y.setdefault(task, 0.0)
+        if by == self.me and task in self.bundle and task in self.tasks:
+            self.own_done[task] = self.tasks[task]
+            return
         if task in self.bundle:
             self.bundle.remove(task)
         if task in self.path:
@@ -339,6 +355,10 @@ class Cbba(object):
 
     def heard_again(self, agent):
         self.ignored.discard(agent)
+
+    def next_task(self):
+        """The first task of the path not done yet, or None."""
+        return next((t for t in self.path if t not in self.done), None)
 
     def assignment(self):
         """{task: winner} of every task with a winner (completed ones included)."""

@@ -53,7 +53,8 @@ Consensus (CBBA, only when ``allocation: cbba`` relays it): stamp 3, then per ta
 1 (255 = none) = **7 B per task**, per completed task 1 (its index in the task list), per agent
 of the timestamps index 1 + stamp 3 = **4 B per agent**, and 3 count bytes: 7 + 7 T + D + 4 A B
 without auth (24 open tasks, 4 agents: 191 B; on a modem channel it spans several frames of one
-packet). The ROS serialisation: 41 + 18 T + 4 D + 18 A B with 6-letter names (24 tasks: 545 B).
+packet). The ROS serialisation: 34 + 18 T + 4 D + 8 + (12 + name length) per agent B with 6-letter
+winners (24 tasks, BASE and 3 robots: 544 B).
 
 When rounding can change a decision:
 * A PageRank comparison (the authority check: the higher authority wins) can change only if the

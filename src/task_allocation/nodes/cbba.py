@@ -5,8 +5,8 @@ messages (winning bids y, winners z, completed tasks, timestamps s) on out/conse
 the paper's receiver rules (phase 2). BASE takes part in consensus and bids for nothing. The
 first task of a robot's path is its plan. Bundles are built once no new task has arrived for
 ~settle s (tasks released later, by round or by an operator's branch, join the next build).
-Scores are computed from an anchor: the robot's position and time at its first build, then the
-position and time of each task it completes, so that a bid does not change while the robot drives.
+Scores are computed from one anchor, the robot's position and time at its first build, along its
+path (the tasks it completed stay at its start), so that a bid does not change while it drives.
 
 Every change of this robot's bundle goes out as a TaskStatus ("assigned" when a task enters it,
 "released" when it leaves it, bid = the CBBA bid, authority 0), and every completion, its own or
@@ -40,7 +40,7 @@ from swarm_runtime.nodeutil import DropCounter, agent_set, jitter_key
 from swarm_runtime.options import option
 from swarm_runtime.params import check
 from swarm_runtime.roster import agent_names
-from task_allocation.cbba import SCORES, Cbba, Score, check_message
+from task_allocation.cbba import ALLOCATIONS, SCORES, Cbba, Score, check_message
 from task_allocation.convert import consensus_msg, consensus_record, receive_task, status_msg, status_record
 from task_allocation.jitter import Jitter
 from task_allocation.liveness import OwnerLiveness
@@ -55,6 +55,8 @@ class CbbaNode(object):
         base, robots = agent_names(ctx.raw_param)
         _, _, self.known = agent_set(ctx)
         self.is_base = self.agent == base
+        # read so that a bad value fails here too; the node set was chosen from it (node_table)
+        option(ctx, 'allocation', kind=str, choices=ALLOCATIONS)
         score = Score(option(ctx, 'score', kind=str, choices=SCORES),
                       option(ctx, 'discount', low=0.0, low_open=True, high=1.0),
                       option(ctx, 'speed', low=0.0, low_open=True),
@@ -147,11 +149,8 @@ class CbbaNode(object):
 
     def on_completed(self, msg):
         now = self.ctx.now()
-        task = self.tasking.task(msg.id)
-        if task is not None:
-            self.anchor = (tuple(task.position), now)   # the next bids start where this task ends
         self.core.complete(msg.id, self.agent)
-        self.changed = self.dirty = True
+        self.changed = True
         self.learn_completion(StatusRecord(msg.id, COMPLETED, self.agent, self.agent, 0.0, 0.0, msg.stamp.to_sec()))
         self.announce(now)
         self.build(now)
@@ -205,14 +204,14 @@ class CbbaNode(object):
         """TaskStatus for every change of this robot's bundle, and the plan."""
         if self.is_base:
             return
-        bundle = set(self.core.bundle)
+        bundle = set(self.core.bundle) - set(self.core.done)
         for task in sorted(bundle - self.held):
             self.publish(StatusRecord(task, ASSIGNED, self.agent, self.agent, 0.0, self.core.y[task], now))
         for task in sorted(self.held - bundle):
             if task not in self.core.done:
                 self.publish(StatusRecord(task, RELEASED, self.agent, self.agent, 0.0, 0.0, now))
         self.held = bundle
-        plan = self.core.path[0] if self.core.path else None
+        plan = self.core.next_task()
         if plan != self.plan:
             self.plan = plan
             self.plan_pub.publish(Int32(data=-1 if plan is None else plan))

@@ -6,7 +6,7 @@ import pytest
 from geometry_msgs.msg import Point
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from adaptive_autonomy.msg import Bid, IdStamp, IdStampArray, IdVal, IdValArray, StateRelay, Task, TaskStatus
+from adaptive_autonomy.msg import Bid, Consensus, IdStamp, IdStampArray, IdVal, IdValArray, StateRelay, Task, TaskStatus
 from swarm_main.channel import auth
 from swarm_main.channel.codec import AUTH_SCALE, TRUST_SCALE, TYPES, Codec, Rejected, ros_bytes
 from swarm_main.channel.wire import Wire
@@ -60,9 +60,24 @@ def tasks():
                      st.floats(0.0, 100.0, width=32), points)
 
 
+def consensus(tasks, winners, done, agents):
+    ids = sorted(tasks)
+    return Consensus(sender='robot1', stamp=T(tasks[ids[0]] if ids else 1.0), tasks=ids,
+                     bids=[tasks[t] for t in ids], winners=[winners[n % len(winners)] for n in range(len(ids))],
+                     done=[t for n, t in enumerate(ids) if n in done], agents=sorted(agents),
+                     times=[T(agents[a]) for a in sorted(agents)])
+
+
+def consensuses():
+    return st.builds(consensus, st.dictionaries(st.integers(0, 65535), st.floats(0.0, 1e4, width=32), max_size=30),
+                     st.lists(st.sampled_from(ROSTER[1:]), min_size=1, max_size=4), st.sets(st.integers(0, 29)),
+                     st.dictionaries(names, times, max_size=4))
+
+
 STRATEGY = {'state': states, 'statestamp': stamps, 'TrustTable': trust, 'bid': bids, 'taskstatus': statuses,
-            'task': tasks}
-SENDER_FIELD = {'state': 'sender', 'statestamp': 'sender', 'TrustTable': 'id', 'task': 'sender'}
+            'task': tasks, 'consensus': consensuses}
+SENDER_FIELD = {'state': 'sender', 'statestamp': 'sender', 'TrustTable': 'id', 'task': 'sender',
+                'consensus': 'sender'}
 
 
 def close_time(a, b):
@@ -99,6 +114,10 @@ def assert_within_resolution(topic, m, d):
         assert (d.id, d.parent, list(d.children), d.metatask, d.weight) == \
             (m.id, m.parent, list(m.children), m.metatask, m.weight)
         assert close_time(d.stamp, m.stamp) and close_point(d.position, m.position)
+    elif topic == 'consensus':
+        assert (list(d.tasks), list(d.bids), list(d.winners), list(d.done), list(d.agents)) == \
+            (list(m.tasks), list(m.bids), list(m.winners), list(m.done), list(m.agents))
+        assert close_time(d.stamp, m.stamp) and all(close_time(a, b) for a, b in zip(d.times, m.times))
 
 
 @pytest.mark.parametrize('topic', TYPES)
@@ -162,6 +181,16 @@ def test_frames_with_tag_and_sequence_number_fit_the_budgets(topic, budget):
     frame, n = wire.send(topic, example(topic), 'robot1', 0)
     assert n == len(frame) <= budget
     assert n < len(ros_bytes(example(topic)))
+
+
+def test_consensus_size_is_7_bytes_per_task_and_4_per_agent():
+    codec = Codec(ROSTER)
+    for n_tasks, n_done in ((0, 0), (24, 0), (24, 5)):
+        m = Consensus(sender='robot1', stamp=T(10), tasks=list(range(n_tasks)), bids=[0.5] * n_tasks,
+                      winners=['robot2'] * n_tasks, done=list(range(n_done)), agents=ROSTER, times=[T(9)] * 4)
+        assert len(codec.encode('consensus', m, 'robot1')) == 7 + 7 * n_tasks + n_done + 4 * 4
+        # ROS: 34 + 18 per task (6-letter winner) + 4 per completed + 8 + (12 + name length) per agent
+        assert len(ros_bytes(m)) == 34 + 18 * n_tasks + 4 * n_done + 8 + sum(12 + len(a) for a in ROSTER)
 
 
 def test_ros_without_auth_changes_nothing():

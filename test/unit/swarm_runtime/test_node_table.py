@@ -109,6 +109,8 @@ def test_the_launch_runs_every_node_of_the_table_where_it_says_with_its_config_f
     launched = sorted((n.namespace.strip('/'), n.name, n.type, n.required, n.output == 'screen') for n in nodes)
     expect = []
     for name, entry in NODES.items():
+        if not node_table.in_allocation(name):    # the launch runs the thesis's allocator only
+            continue
         where = {'global': [''], 'agent': ['BASE', 'robot1', 'robot2'], 'robot': ['robot1', 'robot2'],
                  'base': ['BASE']}[entry.runs]
         expect += [(ns, name, name, entry.option is None, entry.screen) for ns in where]
@@ -148,7 +150,8 @@ def test_globalsync_waits_for_the_publishers_the_table_names():
     from swarm_main.nodes.globalsync import PUBLISHER_OF
     assert PUBLISHER_OF == node_table.publisher_of()
     relayed = config('channel.yaml')['topics']
-    assert set(node_table.publisher_of()) <= set(relayed)
+    thesis = {t for n, e in NODES.items() if node_table.in_allocation(n) for t in e.publishes}
+    assert thesis == set(relayed)     # consensus is relayed only when cbba runs (batch paramtree)
 
 
 def test_each_node_publishes_on_out_exactly_what_the_table_says(monkeypatch):
@@ -204,3 +207,12 @@ def test_check_names_the_stale_files_and_write_makes_them(tmp_path, monkeypatch,
         'stale: nodes/trust (python3 -m swarm_runtime.node_table --write)']
     assert node_table.main(['--write']) == 0
     assert node_table.stale_files() == [] and os.access(str(tmp_path / 'nodes' / 'trust'), os.X_OK)
+
+
+def test_cbba_core_names_the_allocators_of_the_table():
+    from task_allocation.cbba import ALLOCATIONS
+    assert ALLOCATIONS == node_table.ALLOCATIONS
+    assert node_table.nodes_param('cbba')['robot'] == [n for n in node_table.nodes_param()['robot']
+                                                       if n not in ('bidding', 'auction', 'authority')] + ['cbba'] \
+        or set(node_table.nodes_param('cbba')['robot']) == (set(node_table.nodes_param()['robot'])
+                                                            - {'bidding', 'auction', 'authority'}) | {'cbba'}
