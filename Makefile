@@ -33,7 +33,7 @@ $(error $(VARIABLE_ERROR))
 endif
 endif
 
-.PHONY: all setup run reproduce sensitivity improved test test-fast lint bench clean view replay faults wire
+.PHONY: all setup run reproduce sensitivity improved cbba test test-fast lint bench clean view replay faults wire
 all: run
 
 setup:
@@ -104,6 +104,14 @@ improved: setup
 	@source build/setup.bash && SEEDS=$(IMPROVED_SEEDS) OUT=results/improved EXTRA=1 JOBS=$(JOBS) scripts/improved_table
 	@if [ -d results/test1/seeds ]; then source build/setup.bash && rosrun adaptive_autonomy summarise_seeds -q results \
 	  && echo "improved: table added to results/summary.md"; fi
+
+## CBBA side by side (docs/cbba.md): faithful, improved, cbba and cbba_rounds on Tests 1-4, CBBA_SEEDS seeds
+## each -> results/cbba/table.md (the improved-mode table's rows, analysis.improved_table --peer).
+CBBA_SEEDS ?= 0-19
+cbba: setup
+	@source build/setup.bash && SEEDS=$(CBBA_SEEDS) OUT=results/cbba JOBS=$(JOBS) CONFIGS="faithful improved cbba cbba_rounds" \
+	  scripts/improved_table && python3 -m analysis.improved_table --peer results/cbba > results/cbba/table.md \
+	  && echo "cbba: table at results/cbba/table.md"
 
 ## The fault table (owner liveness): Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
 ## vs RECOVERY, FAULT_SEEDS seeds each (default 20), batch runtime -> results/faults/faults.md.
