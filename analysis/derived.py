@@ -513,16 +513,18 @@ def health(verdict, links, causes_total, pagerank, floor, completions_, monitor,
             'monitor_disagreements': disagree, 'warnings': warnings}
 
 
-def holdings(taskstatus, robots, simple=None):
+def holdings(taskstatus, robots, simple=None, long_overlap=10.0):
     """How robots held tasks, from each robot's own ``taskstatus`` topic: a robot holds a task
     from a record there that assigns it to itself until one that assigns it elsewhere, releases
     it or completes it (anyone's completion ends every holding). Returns {'held_by_two': tasks
-    held by two or more robots at the same time at some point, 'first_complete_allocation':
-    the first time every simple task (``simple``; None = every task seen) was held or completed,
-    None if never}."""
+    held by two or more robots at the same time at some point, 'held_by_two_long': those held so
+    for ``long_overlap`` s or more without a break (CBBA's first bundles overlap for a second
+    before the first consensus message arrives), 'first_complete_allocation': the first time
+    every simple task (``simple``; None = every task seen) was held or completed, None if never}."""
     holding = {}          # task -> set of robots holding it now
+    since = {}            # task -> when two or more robots began to hold it
     done = set()
-    ever_two = set()
+    ever_two, long_two = set(), set()
     seen = set()
     first = None
     wanted = set(simple) if simple is not None else None
@@ -539,9 +541,14 @@ def holdings(taskstatus, robots, simple=None):
             held.add(agent)
             if len(held) > 1:
                 ever_two.add(task)
+                since.setdefault(task, r['t'])
         else:
             held.discard(agent)
+        if len(held) < 2 and task in since:
+            if r['t'] - since.pop(task) >= long_overlap:
+                long_two.add(task)
         target = wanted if wanted is not None else seen
         if first is None and target and all(t in done or holding.get(t) for t in target):
             first = r['t']
-    return {'held_by_two': sorted(ever_two), 'first_complete_allocation': first}
+    return {'held_by_two': sorted(ever_two), 'held_by_two_long': sorted(long_two),
+            'first_complete_allocation': first}

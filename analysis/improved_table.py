@@ -51,6 +51,7 @@ def row(metrics):
             per_task.append(sum(t.get('offered_bytes', 0) for t in types) / float(done))
             msgs_per_task.append(sum(t.get('offered_msgs', 0) for t in types) / float(done))
     held = [len((m.get('holdings') or {}).get('held_by_two') or []) for m in metrics if 'holdings' in m]
+    held_long = [len((m.get('holdings') or {}).get('held_by_two_long') or []) for m in metrics if 'holdings' in m]
     first = [m['holdings']['first_complete_allocation'] for m in metrics
              if (m.get('holdings') or {}).get('first_complete_allocation') is not None]
     ci = stats.bootstrap_ci(times)
@@ -65,6 +66,8 @@ def row(metrics):
             'bytes_per_task': stats.median(per_task) if per_task else None,
             'msgs_per_task': stats.median(msgs_per_task) if msgs_per_task else None,
             'held_two_median': stats.median(held) if held else None, 'held_two_max': max(held, default=None),
+            'held_long_median': stats.median(held_long) if held_long else None,
+            'held_long_max': max(held_long, default=None),
             'first_allocation': stats.median(first) if first else None, 'first_allocation_seeds': len(first)}
 
 
@@ -105,16 +108,17 @@ def peer_markdown(data):
     """The table of the allocators side by side (docs/cbba.md): the rows of ``table`` with the
     columns a peer comparison needs."""
     lines = ['| config | test | seeds | verified | mission time median [95 %% CI] (s) | / %.1f s | '
-             'duplicates (median / max) | held by two at once (median / max) | bytes per task | '
+             'duplicates (median / max) | held by two at once: any / >= 10 s (median; max) | bytes per task | '
              'messages per task | first complete allocation (median s) |' % REFERENCE,
              '|---|---|---|---|---|---|---|---|---|---|---|']
     for config, tests in data.items():
         for test, r in sorted(tests.items()):
             ci = '[%s, %s]' % (_f(r['time_ci'][0]), _f(r['time_ci'][1])) if r['time_ci'] else ''
-            lines.append('| %s | %s | %d | %s | %s %s | %s | %s / %s | %s / %s | %s | %s | %s |' % (
+            lines.append('| %s | %s | %d | %s | %s %s | %s | %s / %s | %s / %s; %s | %s | %s | %s |' % (
                 config, test, r['seeds'], _f(r['verified'], '%.2f'), _f(r['time_median']), ci,
                 _f(r['ratio'], '%.2f'), _f(r['dup_median']), _f(r['dup_max'], '%d'), _f(r['held_two_median']),
-                _f(r['held_two_max'], '%d'), _f(r['bytes_per_task'], '%.0f'), _f(r['msgs_per_task'], '%.0f'),
+                _f(r['held_long_median']), _f(r['held_long_max'], '%d'), _f(r['bytes_per_task'], '%.0f'),
+                _f(r['msgs_per_task'], '%.0f'),
                 _f(r['first_allocation'])))
     return '\n'.join(lines) + '\n'
 

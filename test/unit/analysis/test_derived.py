@@ -13,9 +13,11 @@ def test_two_robots_holding_one_task_and_the_first_complete_allocation():
                rec(5.0, 'r1', 3, 'assigned', 'r2'),          # r1's table gives 3 to r2: r1 holds nothing
                rec(6.0, 'BASE', 3, 'assigned', 'BASE'), rec(7.0, 'r1', 3, 'completed', 'r2')]
     out = holdings(records, ['r1', 'r2'], simple=[1, 2, 3])
-    assert out == {'held_by_two': [1], 'first_complete_allocation': 7.0}
+    assert out == {'held_by_two': [1], 'held_by_two_long': [], 'first_complete_allocation': 7.0}
+    late = records + [rec(8.0, 'r1', 2, 'assigned', 'r1'), rec(20.0, 'r1', 2, 'completed', 'r1')]
+    assert holdings(late, ['r1', 'r2'])['held_by_two_long'] == [2]
 
 
 def test_never_complete():
     assert holdings([rec(1.0, 'r1', 1, 'assigned', 'r1')], ['r1'], simple=[1, 2]) == \
-        {'held_by_two': [], 'first_complete_allocation': None}
+        {'held_by_two': [], 'held_by_two_long': [], 'first_complete_allocation': None}
