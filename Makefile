@@ -48,7 +48,7 @@ $(error $(VARIABLE_ERROR))
 endif
 endif
 
-.PHONY: all setup run reproduce sensitivity improved test test-fast lint bench clean view replay faults wire fidelity
+.PHONY: all setup run reproduce sensitivity improved cbba test test-fast lint bench clean view replay faults wire fidelity
 all: run
 
 setup:
@@ -121,6 +121,15 @@ improved: setup
 FIDELITY_SEEDS ?= 0-19
 fidelity: setup
 	@source build/setup.bash && nice -n 10 scripts/fidelity_table seeds:=$(FIDELITY_SEEDS) jobs:=$(JOBS) out:=results/fidelity
+
+## CBBA side by side (docs/cbba.md): faithful, improved, cbba and cbba_rounds on Tests 1-4, CBBA_SEEDS seeds
+## each (config/sweeps/cbba.yaml) -> results/cbba/table.md (the improved-mode table's rows, analysis.improved_table --peer).
+CBBA_SEEDS ?= 0-19
+cbba: setup
+	@source build/setup.bash && rosrun adaptive_autonomy sweep config/sweeps/cbba.yaml out:=results/cbba \
+	  seeds:=$(CBBA_SEEDS) $(SWEEP_ENGINE) || echo "cbba: sweep status $$?"; \
+	  /usr/bin/python3 -m analysis.improved_table --peer results/cbba > results/cbba/table.md \
+	  && echo "cbba: table at results/cbba/table.md"
 
 ## The fault table (owner liveness): Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
 ## vs RECOVERY, FAULT_SEEDS seeds each (default 20), sweep config/sweeps/faults.yaml -> results/faults/faults.md.
