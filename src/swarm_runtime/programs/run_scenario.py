@@ -43,6 +43,23 @@ from swarm_runtime import launch_args as scenario_args   # ROS-free, so a bad ar
 NORMAL_END = {'clock': (0, 1), 'monitor': (0, 1)}
 
 
+def live_allocation(values):
+    """'' if the live launch can run the mode's allocator, else the one line saying why not: the
+    launch files start the thesis's auction nodes only (CBBA runs on the batch runtime)."""
+    mode = str(values.get('mode') or '')
+    if not mode.endswith('.yaml'):
+        return ''
+    import yaml
+    from swarm_runtime.node_table import ALLOCATIONS, allocation_of
+    with open(mode) as f:
+        overlay = yaml.safe_load(f) or {}
+    allocation = allocation_of(overlay if isinstance(overlay, dict) else {})
+    if allocation == ALLOCATIONS[0]:
+        return ''
+    return ('mode:=%s: allocation %s runs on the batch runtime only (rosrun adaptive_autonomy batch ...)'
+            % (mode, allocation))
+
+
 def base_name():
     import yaml
     with open(os.path.join(scenario_args.PACKAGE_DIR, 'config', 'scenario.yaml')) as f:
@@ -403,7 +420,7 @@ def _main(argv, outcome):
     except scenario_args.ArgError as err:
         sys.stderr.write('run_scenario: %s\n' % err)
         return 2
-    bad = bad_parameter(values, given, spec)
+    bad = bad_parameter(values, given, spec) or live_allocation(values)
     if bad:
         sys.stderr.write('run_scenario: %s\n' % bad)
         return 2
