@@ -48,7 +48,7 @@ set(NODE_SCRIPTS
   nodes/vehicle_simulator
   nodes/visualizer
   scripts/run_scenario scripts/experiment scripts/replay_play scripts/record_when_ready
-  scripts/fidelity_table scripts/sweep
+  scripts/sweep
   analysis/analyse_bag analysis/summarise_seeds)
 
 catkin_install_python(PROGRAMS ${NODE_SCRIPTS}

@@ -115,12 +115,13 @@ improved: setup
 	  && echo "improved: table added to results/summary.md"; fi
 
 ## Queue disciplines: Tests 1-4 under drop_newest (default), drop_oldest, unbounded (max_queue 0)
-## and per_topic, FIDELITY_SEEDS seeds each (default 0-19), JOBS workers, batch runtime, nice 10 ->
-## results/fidelity/<discipline>/summary.md (every claim's verdict) and results/fidelity/table.md.
-## Seeds with a bag already are reused. Long (about 4 x make reproduce); not in make test.
+## and per_topic (sweep config/sweeps/fidelity.yaml), FIDELITY_SEEDS seeds each (default 0-19), JOBS
+## workers, nice 10 -> results/fidelity/<discipline>/summary.md (every claim's verdict) and
+## results/fidelity/table.md. A rerun skips the seeds already done. Long (about 4 x make reproduce).
 FIDELITY_SEEDS ?= 0-19
 fidelity: setup
-	@source build/setup.bash && nice -n 10 scripts/fidelity_table seeds:=$(FIDELITY_SEEDS) jobs:=$(JOBS) out:=results/fidelity
+	@source build/setup.bash && nice -n 10 rosrun adaptive_autonomy sweep config/sweeps/fidelity.yaml out:=results/fidelity \
+	  seeds:=$(FIDELITY_SEEDS) $(SWEEP_ENGINE) || echo "fidelity: sweep status $$?"; cat results/fidelity/table.md
 
 ## The fault table (owner liveness): Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
 ## vs RECOVERY, FAULT_SEEDS seeds each (default 20), sweep config/sweeps/faults.yaml -> results/faults/faults.md.

@@ -1,7 +1,7 @@
 """The queue-discipline table: every claim's verdict and the channel's health per discipline.
 
 ``table(out, disciplines)`` reads OUT/<discipline>/summary.json (``analysis.multiseed`` over
-OUT/<discipline>/<test>/seeds/, as ``scripts/fidelity_table`` / ``make fidelity`` write them) and
+OUT/<discipline>/<test>/seeds/, as ``make fidelity`` (config/sweeps/fidelity.yaml) writes them) and
 returns markdown: one row per claim with its verdict under each discipline, then per test and
 discipline the seeds, share verified, mission time, channel latency, share of time at the
 PageRank floor, queue drops and conflicts (medians over seeds). A discipline without a
@@ -176,7 +176,7 @@ def extra_sections(out, docs, disciplines):
 
 
 def main(argv=None):
-    """fidelity_table's table alone: ``python3 -m analysis.fidelity OUT [DISCIPLINE ...]``."""
+    """The table alone (the sweep writes it too): ``python3 -m analysis.fidelity OUT [DISCIPLINE ...]``."""
     import sys
     argv = sys.argv[1:] if argv is None else list(argv)
     if not argv or argv[0] in ('-h', '--help'):

@@ -513,14 +513,17 @@ def _entry_json(e):
             'metrics': e['metrics']}
 
 
-def summarise(results, out_md=None, out_json=None, figdir=None, tests=TESTS, from_bags=True, only=None):
+def summarise(results, out_md=None, out_json=None, figdir=None, tests=TESTS, from_bags=True, only=None,
+              folders=None):
     """Write summary.md, summary.json and the box plots; returns {'md', 'json', 'figures', 'claims', 'seeds'}.
-    ``only``: {test: seeds} to summarise those seeds alone (a sweep's)."""
+    ``only``: {test: seeds} to summarise those seeds alone (a sweep's); ``folders``: {test: seed
+    folder} instead of results/<test>/seeds/."""
     out_md = out_md or os.path.join(results, 'summary.md')
     out_json = out_json or os.path.join(os.path.dirname(out_md), 'summary.json')
     figdir = figdir or os.path.dirname(out_md)
     os.makedirs(figdir, exist_ok=True)
-    tree = load(results, tests, from_bags, only=only)
+    tree = (load_folders({t: folders.get(t, os.path.join(results, t, 'seeds')) for t in tests}, from_bags, only=only)
+            if folders else load(results, tests, from_bags, only=only))
     smp = samples(tree)
     desc = describe_all(smp)
     rows = claims.evaluate(smp, configs(tree))

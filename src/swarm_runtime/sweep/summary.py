@@ -7,7 +7,8 @@ the median mission time with its 95 % percentile-bootstrap interval (analysis.st
 per task completed (median) — analysis.improved_table.row — and the point's own ``metrics``
 (analysis.multiseed.METRICS: median or mean with its interval). ``summary: claims`` writes
 analysis.multiseed's summary instead (Tests 1-4 against the thesis, the claims' verdicts; the
-layout must be ``{test}/seeds``, as ``make reproduce`` has it).
+layout must be ``{test}/seeds``, as ``make reproduce`` has it). The table ``kind: fidelity`` writes
+that summary per point (OUT/<point>/) and analysis.fidelity's table of the points.
 """
 import json
 import os
@@ -89,6 +90,31 @@ def claims_summary(sweep):
     return multiseed.summarise(root, tests=tuple(t for t in multiseed.TESTS if t in only), only=only)
 
 
+def fidelity_table(sweep, path):
+    """The queue-discipline table (``kind: fidelity``): analysis.multiseed's claims summary of each
+    point (a discipline) in OUT/<point>/summary.md, summary.json, then analysis.fidelity's table of
+    them at path. A test a point does not run is read from the first point that runs it (Test 1:
+    an unlimited channel never queues, so the discipline cannot change a run)."""
+    from analysis import fidelity
+    s = sweep.settings
+    rel = os.path.relpath(s['out'])
+    root = rel if not rel.startswith('..') else s['out']
+    first = {}
+    for p, info in sweep.points.items():
+        for t in info['tests']:
+            first.setdefault(t, p)
+    for p, info in sweep.points.items():
+        folders, only = {}, {}
+        for t in multiseed.TESTS:
+            src = p if t in info['tests'] else first.get(t, p)
+            folders[t] = os.path.join(root, s['layout'].format(point=src, test=t))
+            only[t] = set(sweep.points[src]['seeds']) if t in sweep.points[src]['tests'] else set()
+        multiseed.summarise(os.path.join(root, p), tests=multiseed.TESTS, only=only, folders=folders)
+    text = fidelity.table(s['out'], list(sweep.points))
+    with open(path, 'w') as f:
+        f.write(text)
+
+
 def tables(sweep):
     """Each ``tables:`` entry of the sweep file; [(kind, path written)]."""
     s = sweep.settings
@@ -109,5 +135,8 @@ def tables(sweep):
             path = os.path.normpath(os.path.join(s['out'], table.get('out', 'faults.md')))
             faults_table.write(s['out'], path, tests=s['tests'], seeds=_ranges(s['seeds']),
                                time_limit=opts.get('time_limit', '-'), lost_limit=opts.get('lost_limit', '-'))
+        elif kind == 'fidelity':
+            path = os.path.normpath(os.path.join(s['out'], table.get('out', 'table.md')))
+            fidelity_table(sweep, path)
         written.append((kind, path))
     return written

@@ -62,10 +62,32 @@ def test_tasks_carry_their_files_and_overrides(tmp_path):
     assert set(a['files']) == {'mission', 'faults'}
 
 
-@pytest.mark.parametrize('name, tasks', [('reproduce', 80), ('sensitivity', 130), ('faults', 400), ('improved', 800)])
+@pytest.mark.parametrize('name, tasks', [('reproduce', 80), ('sensitivity', 130), ('faults', 400), ('improved', 800),
+                                         ('fidelity', 260)])
 def test_the_shipped_sweep_files_load(tmp_path, name, tasks):
     s = spec.load(os.path.join(REPO, 'config', 'sweeps', name + '.yaml'), {'out': str(tmp_path)})
     assert len(s.tasks) == tasks
+
+
+def test_the_fidelity_sweep_runs_test1_once_and_each_discipline_summarises_it(tmp_path, monkeypatch):
+    from analysis import fidelity, multiseed
+    from swarm_runtime.sweep import summary
+    s = spec.load(os.path.join(REPO, 'config', 'sweeps', 'fidelity.yaml'), {'out': str(tmp_path), 'seeds': '0-1'})
+    sets = {p: {t['args']['set'] for t in s.tasks if t['point'] == p} for p in s.points}
+    assert sets == {'drop_newest': {'/globalsync/queue_discipline=drop_newest'},
+                    'drop_oldest': {'/globalsync/queue_discipline=drop_oldest'},
+                    'unbounded': {'/globalsync/max_queue=0'}, 'per_topic': {'/globalsync/queue_discipline=per_topic'}}
+    assert [t['point'] for t in s.tasks if t['test'] == 'test1'] == ['drop_newest', 'drop_newest']
+    calls = []
+    monkeypatch.setattr(multiseed, 'summarise', lambda root, **kw: calls.append((os.path.basename(root), kw)))
+    monkeypatch.setattr(fidelity, 'table', lambda out, disciplines: 'table of %s\n' % ','.join(disciplines))
+    assert summary.tables(s) == [('fidelity', str(tmp_path / 'table.md'))]
+    assert (tmp_path / 'table.md').read_text() == 'table of drop_newest,drop_oldest,unbounded,per_topic\n'
+    assert [c[0] for c in calls] == list(s.points)
+    kw = dict(calls)['per_topic']
+    assert kw['folders']['test1'].endswith(os.path.join('drop_newest', 'test1', 'seeds'))
+    assert kw['folders']['test4'].endswith(os.path.join('per_topic', 'test4', 'seeds'))
+    assert kw['only']['test1'] == {0, 1} and kw['tests'] == multiseed.TESTS
 
 
 def test_materialise_writes_a_file_this_host_lacks(tmp_path):
