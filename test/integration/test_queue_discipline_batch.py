@@ -5,6 +5,7 @@ import os
 import subprocess
 
 import rosbag
+import yaml
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 BATCH = os.path.join(REPO, 'nodes', 'batch')
@@ -36,7 +37,7 @@ def link_queues(stats):
 def test_per_topic_reaches_the_channel_and_changes_the_drops(tmp_path):
     default, _ = run(str(tmp_path / 'default.bag'))
     per_topic, scenario = run(str(tmp_path / 'per_topic.bag'), 'set:=/globalsync/queue_discipline=per_topic')
-    assert 'queue_discipline=per_topic' in scenario[0]
+    assert yaml.safe_load(scenario[0])['overrides'] == {'/globalsync/queue_discipline': 'per_topic'}
     drops = [sorted((ln.src, ln.dst, ln.topic, ln.dropped_queue) for ln in s[-1].links) for s in (default, per_topic)]
     assert sum(d[-1] for d in drops[0]) > 0                      # saturated: full queues drop
     assert drops[0] != drops[1]

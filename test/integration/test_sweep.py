@@ -124,7 +124,7 @@ def test_local_and_dask_give_the_same_metrics_and_a_rerun_skips(tmp_path, sweep_
     assert sorted(ref) == ['k06/test1/seed0', 'k06/test1/seed1']
     assert metrics(tmp_path / 'two') == ref
     assert metrics(tmp_path / 'dask') == ref
-    assert '/robot1/statemessagemanagement/reward_k=0.6' in ref['k06/test1/seed0']['config']['overrides']
+    assert ref['k06/test1/seed0']['config']['overrides']['/robot1/statemessagemanagement/reward_k'] == '0.6'
     summary = json.loads((tmp_path / 'one' / 'summary.json').read_text())
     assert summary['points']['k06']['test1']['seeds'] == 2
     again = sweep([sweep_file, 'out:=%s' % (tmp_path / 'one'), 'jobs:=2', 'points:=k06'], tmp_path)
