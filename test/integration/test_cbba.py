@@ -64,3 +64,18 @@ def test_cbba_on_test1_verifies_without_duplicates_and_matches_sga(tmp_path):
     tasks = {t: (tuple(tree.tasks[t].position), tree.effective_value(t)) for t in tree.simple_tasks()}
     done = {t: r for r, ids in m['mission']['task_ids_per_robot'].items() for t in ids}
     assert done == sga(robots, anchors, tasks, score)
+
+
+def test_recovery_releases_a_lost_winners_tasks_to_the_others():
+    """robot2 is lost at 100 s holding tasks: with recovery:=true the others' CBBA releases them
+    and the mission verifies; without recovery it cannot."""
+    def run(recovery):
+        return subprocess.run(['/usr/bin/python3', BATCH, 'channel:=test1', 'agents:=3', 'seed:=0', 'duration:=0',
+                               'time_limit:=1500', 'mode:=' + os.path.join(REPO, 'config', 'options', 'cbba.yaml'),
+                               'faults:=' + os.path.join(REPO, 'config', 'faults', 'lose_robot2.yaml'),
+                               'recovery:=%s' % recovery],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, universal_newlines=True, timeout=600)
+    with_recovery, without = run('true'), run('false')
+    assert with_recovery.returncode == 0, with_recovery.stdout[-2000:]
+    assert 'MISSION VERIFIED: 24 tasks' in with_recovery.stdout
+    assert without.returncode == 1 and 'MISSION NOT VERIFIED' in without.stdout
