@@ -26,9 +26,12 @@ LAYOUT ?= node
 CODEC ?=
 AUTH ?=
 SET ?=
+# AUV_SPEED: the robots' top speed in m/s (bids follow it); empty = config/simulator.yaml's (0.5)
+AUV_SPEED ?=
+AUV_ARGS = $(if $(AUV_SPEED),auv_speed:=$(AUV_SPEED))
 WIRE_ARGS = $(if $(CODEC),codec:=$(CODEC)) $(if $(AUTH),auth:=$(AUTH)) $(if $(SET),set:=$(SET))
 SCENARIO_ARGS = duration:=0 agents:=$(AGENTS) seed:=$(SEED) speed:=$(SPEED) mission:=$(MISSION) time_limit:=$(TIME_LIMIT) \
-  $(if $(FAULTS),faults:=$(abspath $(FAULTS))) recovery:=$(RECOVERY) mode:=$(MODE) view:=$(VIEW) layout:=$(LAYOUT) $(WIRE_ARGS)
+  $(if $(FAULTS),faults:=$(abspath $(FAULTS))) recovery:=$(RECOVERY) mode:=$(MODE) view:=$(VIEW) layout:=$(LAYOUT) $(WIRE_ARGS) $(AUV_ARGS)
 
 # The variables above are checked before anything is set up or run (swarm_runtime.launch_args, by
 # path: its --make checks need no workspace): a bad one stops make with one line naming it (make's
@@ -42,7 +45,7 @@ COMMAND_LINE_VARIABLES := $(foreach v,$(.VARIABLES),$(if $(filter command line,$
 VARIABLE_ERROR := $(shell /usr/bin/python3 src/swarm_runtime/launch_args.py --make 'TEST=$(TEST)' 'AGENTS=$(AGENTS)' \
   'SEED=$(SEED)' 'SPEED=$(SPEED)' 'MISSION=$(MISSION)' 'TIME_LIMIT=$(TIME_LIMIT)' 'RUNTIME=$(CHECK_RUNTIME)' \
   'FAULTS=$(FAULTS)' 'RECOVERY=$(RECOVERY)' 'MODE=$(MODE)' 'VIEW=$(VIEW)' 'LAYOUT=$(LAYOUT)' 'CODEC=$(CODEC)' \
-  'AUTH=$(AUTH)' 'SET=$(SET)' --makefile $(firstword $(MAKEFILE_LIST)) $(COMMAND_LINE_VARIABLES))
+  'AUTH=$(AUTH)' 'SET=$(SET)' 'AUV_SPEED=$(AUV_SPEED)' --makefile $(firstword $(MAKEFILE_LIST)) $(COMMAND_LINE_VARIABLES))
 ifneq ($(VARIABLE_ERROR),)
 $(error $(VARIABLE_ERROR))
 endif
@@ -81,7 +84,7 @@ else
 	@$(CHECK_COUNTS)
 	@source build/setup.bash && start=$$(date +%s) && status=0 && \
 	  rosrun adaptive_autonomy sweep config/sweeps/reproduce.yaml out:=results seeds:=0-$$(($(SEEDS) - 1)) $(SWEEP_ARGS) \
-	    recovery:=$(RECOVERY) mode:=$(MODE) $(if $(FAULTS),faults:=$(abspath $(FAULTS))) $(WIRE_ARGS) || status=$$?; \
+	    recovery:=$(RECOVERY) mode:=$(MODE) $(if $(FAULTS),faults:=$(abspath $(FAULTS))) $(WIRE_ARGS) $(AUV_ARGS) || status=$$?; \
 	  echo "reproduce: $(SEEDS) seeds x 4 tests in $$(( $$(date +%s) - start )) s wall (sweep status $$status); summary at results/summary.md"
 endif
 

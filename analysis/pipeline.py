@@ -131,6 +131,8 @@ def compute(run, dt=1.0):
     config.update({k: scenario.get(k) for k in CONFIG_KEYS})
     config['not_recorded'] = [k for k in CONFIG_KEYS if k not in scenario]
     config['robots'] = scenario.get('robots')
+    if 'auv_speed' in scenario:   # auv_speed:= given (absent: the config files' speed)
+        config['auv_speed'] = scenario['auv_speed']
     simple = derived.simple_tasks(run.mission_tree)
     config['mission_name'] = (run.mission_tree or {}).get('name')
     config['simple_tasks'] = len(simple) if simple is not None else None

@@ -83,6 +83,7 @@ BASE_CAUSES = ('dropped_loss', 'dropped_range', 'dropped_queue')
 DROP_CAUSE_HEADERS = [CAUSE_LABELS[c] for c in BASE_CAUSES]
 THESIS_MISSION = 'config/missions/default.yaml'
 THESIS_ROBOTS = 3
+THESIS_AUV_SPEED = 0.5   # m/s, config/simulator.yaml's max_speed: the default of auv_speed:=
 BPS_ALL_LINKS_NOTE = (
     '"bps offered (all links)" is 8 x the bytes of that type offered to the channel, summed over '
     'every directed link, per second of the run: the load the type puts on the whole channel, '
@@ -161,6 +162,8 @@ def thesis_check(m):
                 assumed.append(key)
         elif not ok(cfg.get(key)):
             why.append(text % _setting_text(key, cfg.get(key)) if '%s' in text else text)
+    if cfg.get('auv_speed') is not None and float(cfg['auv_speed']) != THESIS_AUV_SPEED:
+        why.append('AUV speed %s m/s (the default is %s m/s)' % (fmt(cfg['auv_speed']), fmt(THESIS_AUV_SPEED)))
     spans = m.get('faults') or []
     if spans and not cfg.get('faults'):
         why.append('%d fault%s in the bag (/scenario/faults)' % (len(spans), '' if len(spans) == 1 else 's'))
@@ -253,6 +256,9 @@ def what_ran_rows(m):
     rows.append(['agents', '%d AUVs (%s) + BASE' % (robot_count(m), fmt(robots))])
     rows.append(['seed', val('seed')])
     rows.append(['time limit', val('time_limit')])
+    if cfg.get('auv_speed') is not None:   # only runs given auv_speed:= record it
+        rows.append(['AUV speed', '%s m/s (auv_speed:=; bid_speed, bid_cap_speed and CBBA speed follow it)'
+                     % fmt(cfg['auv_speed'])])
     rows.append(['channel', '%s: min dist %s m, max dist %s m, max %s bit/s, loss %s at max dist, queue %s'
                  % (fmt(cfg.get('channel')), fmt(cfg.get('min_dist')), fmt(cfg.get('max_dist')),
                     fmt(cfg.get('max_bps')), fmt(cfg.get('max_loss')), fmt(cfg.get('max_queue')))])

@@ -9,7 +9,7 @@ score: discounted       # discounted: the paper's time-discounted reward, value 
                         # plan utility (effective value / travel distance). Either way a bid is
                         # capped at the bundle's previous bid (diminishing marginal gains)
 discount: 0.99          # per s of arrival time (0.99: a task reached 100 s later is worth 0.37 x)
-speed: 0.5              # m/s the arrival times assume (config/simulator.yaml max_speed)
+speed: 0.5              # m/s the arrival times assume (config/simulator.yaml max_speed; auv_speed:= sets both)
 bundle_limit: 0         # most tasks in a bundle; 0 = no limit
 settle: 2.0             # s without a new task before a bundle is built (tasks arrive one by one)
 consensus_period: 1.0   # s: a consensus message at most this often, when something changed

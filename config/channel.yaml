@@ -31,4 +31,4 @@ output: ''           # the run's bag (set by the launch): derived keys go to key
 # Receiver-side bounds on selfish roster members (thesis 9.5.1; task_allocation.bounds). Off = thesis.
 trust_cap: 0.0       # 0 = off; else the largest share of a received TrustTable one agent may get (0.5 measured)
 bid_cap: false       # true: a received bid is cut to value / (distance the bidder may be from the task)
-bid_cap_speed: 0.5   # m/s the bidder may have moved since its last known state (config/simulator.yaml max_speed)
+bid_cap_speed: 0.5   # m/s the bidder may have moved since its last known state (config/simulator.yaml max_speed; auv_speed:= sets both)

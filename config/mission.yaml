@@ -27,7 +27,7 @@ bid_rule: utility       # utility: U(plan with task) - U(plan without), greedy p
                         # makespan: -(own route length with the task inserted at its
                         # cheapest place), route = nearest neighbour + 2-opt (task_allocation.routing);
                         # finish_time: the same as the finish time -(now + length / bid_speed)
-bid_speed: 0.5          # m/s: the speed bid_rule finish_time assumes (config/simulator.yaml max_speed)
+bid_speed: 0.5          # m/s: the speed bid_rule finish_time assumes (config/simulator.yaml max_speed; auv_speed:= sets both)
 claim_hold: 0.0         # s: 0 = thesis; > 0: a task decided for this robot is executed only
                         # this long after its decision, so a better competing claim can still arrive
 

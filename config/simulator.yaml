@@ -1,5 +1,5 @@
 # vehicle_simulator defaults: the kinematic stand-in for UWSim.
-max_speed: 0.5                  # m/s
+max_speed: 0.5                  # m/s; auv_speed:= (launch) sets it and the speeds the bids assume
 rate: 5.0                       # Hz sim, odometry
 battery_rate: 1.0               # Hz sim
 battery_drain_per_metre: 0.05   # percent per metre travelled

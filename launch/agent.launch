@@ -5,6 +5,8 @@
   <arg name="is_base" default="false"/>
   <!-- node: one process per node (below); agent: one process for all of them (further below). -->
   <arg name="layout" default="node"/>
+  <!-- auv_speed:= of scenario.launch; empty = config/mission.yaml's bid_speed -->
+  <arg name="auv_speed" default=" "/>
 
   <group ns="$(arg agent)">
     <param name="agent_name" value="$(arg agent)"/>
@@ -73,6 +75,12 @@
       <!-- BASE's process prints to the screen, as its taskfeed and monitor do in the node layout. -->
       <node if="$(arg is_base)" pkg="adaptive_autonomy" type="agent" name="agent" required="true" output="screen"/>
       <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="agent" name="agent" required="true"/>
+    </group>
+
+    <!-- auv_speed:=: the speed finish-time bids assume follows the robots' top speed -->
+    <group if="$(eval str(auv_speed).strip() != '')">
+      <param unless="$(arg is_base)" name="bidding/bid_speed" value="$(eval float(auv_speed))"/>
+      <param name="auction/bid_speed" value="$(eval float(auv_speed))"/>
     </group>
   </group>
 </launch>

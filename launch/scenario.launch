@@ -21,6 +21,7 @@
   <arg name="auth" default=" " doc="authenticated frames, true/false: sequence number and 4-byte HMAC tag per frame (swarm_main.channel.auth); empty = config/channel.yaml's (false)"/>
   <arg name="keys" default=" " doc="key file (yaml: agent -> hex key) for auth:=true; empty = keys derived from the seed, written to keys.yaml next to the bag"/>
   <arg name="layout" default="node" doc="processes: node (one rospy process per node) or agent (one per agent, running all its node classes; same topics, parameters and bags)"/>
+  <arg name="auv_speed" default=" " doc="the robots' top speed in m/s, a number > 0: the vehicle simulator's max_speed, and the speeds the bids assume follow it (bid_speed, bid_cap_speed, CBBA's speed); empty = config/simulator.yaml's (0.5)"/>
   <arg name="channel_file" default="$(eval channel if channel.endswith('.yaml') else find('adaptive_autonomy') + '/config/channels/' + channel + '.yaml')"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -38,6 +39,7 @@
   <param name="/scenario/faults" value="$(eval faults.strip() if faults.strip() == '' or faults.strip().startswith('/') else env('PWD') + '/' + faults.strip())"/>
   <param name="/scenario/recovery" value="$(arg recovery)"/>
   <param name="/scenario/layout" value="$(arg layout)"/>
+  <param if="$(eval str(auv_speed).strip() != '')" name="/scenario/auv_speed" value="$(eval float(auv_speed))"/>
 
   <!-- The global nodes and their config files (generated from swarm_runtime.node_table); the
        visualizer (the live view) is an observer: not in config/nodes.yaml, so sim time never
@@ -69,16 +71,21 @@
   <param if="$(eval codec.strip() != '')" name="/globalsync/codec" value="$(eval codec.strip())"/>
   <param if="$(eval auth.strip() != '')" name="/globalsync/auth" value="$(eval auth.strip())"/>
   <param name="/globalsync/keys" value="$(eval keys.strip() if keys.strip() == '' or keys.strip().startswith('/') else env('PWD') + '/' + keys.strip())"/>
+  <!-- auv_speed: the simulator's top speed and the speeds the bids assume (agent.launch: bid_speed) -->
+  <param if="$(eval str(auv_speed).strip() != '')" name="/vehicle_simulator/max_speed" value="$(eval float(auv_speed))"/>
+  <param if="$(eval str(auv_speed).strip() != '')" name="/globalsync/bid_cap_speed" value="$(eval float(auv_speed))"/>
   <param name="/globalsync/output" value="$(eval bag.strip() if bag.strip() == '' or bag.strip().startswith('/') else env('PWD') + '/' + bag.strip())"/>
 
   <include file="$(find adaptive_autonomy)/launch/robots.launch">
     <arg name="n" value="$(arg agents)"/>
     <arg name="layout" value="$(arg layout)"/>
+    <arg name="auv_speed" value="$(arg auv_speed)"/>
   </include>
   <include file="$(find adaptive_autonomy)/launch/agent.launch">
     <arg name="agent" value="BASE"/>
     <arg name="is_base" value="true"/>
     <arg name="layout" value="$(arg layout)"/>
+    <arg name="auv_speed" value="$(arg auv_speed)"/>
   </include>
 
   <!-- rosbag record -a, started once every node is ready so that it finds every topic at once

@@ -175,6 +175,15 @@ def _optional_file(what):
     return check
 
 
+def _optional_number(what):
+    """Empty (the config files' value) or a finite number > 0."""
+    number = _number(float, 0.0, True, what + ', or empty for the config files\' value')
+
+    def check(text, pkg):
+        return '' if not text.strip() else number(text.strip(), pkg)
+    return check
+
+
 CHECKS = {
     'agents': _number(int, 1, False, 'a whole number >= 1 (robots robot1..robotN)'),
     'channel': _channel,
@@ -193,6 +202,7 @@ CHECKS = {
     'auth': _choice('', 'true', 'false'),
     'keys': _optional_file('a key file (yaml: agent -> hex key)'),
     'layout': _choice('node', 'agent'),
+    'auv_speed': _optional_number('a number > 0 (m/s)'),
 }
 
 
@@ -299,7 +309,8 @@ def help_text(spec, title='Arguments (name:=value; default, meaning):'):
 MAKE_VARIABLES = OrderedDict([('TEST', 'channel'), ('AGENTS', 'agents'), ('SEED', 'seed'),
                               ('SPEED', 'speed'), ('MISSION', 'mission'), ('TIME_LIMIT', 'time_limit'),
                               ('FAULTS', 'faults'), ('RECOVERY', 'recovery'), ('MODE', 'mode'),
-                              ('VIEW', 'view'), ('LAYOUT', 'layout'), ('CODEC', 'codec'), ('AUTH', 'auth')])
+                              ('VIEW', 'view'), ('LAYOUT', 'layout'), ('CODEC', 'codec'), ('AUTH', 'auth'),
+                              ('AUV_SPEED', 'auv_speed')])
 
 
 # Make variables that are not launch args, with their valid values.

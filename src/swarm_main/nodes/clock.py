@@ -38,7 +38,7 @@ from swarm_main.world.clock_schedule import ClockSchedule, coarse_step_warning
 def scenario_description(get, robots):
     """The run's configuration as YAML text; analysis/ reads it back from the bag. ``get`` is
     a ``get_param(name, default)``; what a partial test scenario does not set is None or ''."""
-    return yaml.safe_dump({
+    described = {
         'channel': get('/scenario/channel', ''), 'agents': len(robots), 'robots': robots,
         'seed': get('/scenario/seed', 0), 'speed': get('/scenario/speed', get('~speed', 1.0)),
         'step': get('~step', None), 'channel_tick': get('/globalsync/tick', None),
@@ -56,7 +56,12 @@ def scenario_description(get, robots):
         'recovery': get('/scenario/recovery', False), 'faults': get('/scenario/faults', ''),
         'codec': get('/globalsync/codec', None), 'auth': get('/globalsync/auth', None),
         'layout': get('/scenario/layout', None), 'time_limit': get('/scenario/time_limit', None),
-    }, default_flow_style=False)
+    }
+    # auv_speed:= only when given, so that a run at the config files' speed records what it did
+    auv_speed = get('/scenario/auv_speed', None)
+    if auv_speed is not None:
+        described['auv_speed'] = auv_speed
+    return yaml.safe_dump(described, default_flow_style=False)
 
 
 def overrides_dict(text):

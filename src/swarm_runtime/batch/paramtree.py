@@ -94,6 +94,11 @@ class ParamTree(object):
         return out
 
 
+# auv_speed:= sets, in every agent's node that has it, the speed its bids assume (agent.launch;
+# cbba runs on the batch runtime only, so the launch files have no cbba node)
+AUV_SPEED_KEYS = (('bidding', 'bid_speed'), ('auction', 'bid_speed'), ('cbba', 'speed'))
+
+
 def channel_file(channel, package_dir=PACKAGE_DIR):
     return channel if channel.endswith('.yaml') else os.path.join(package_dir, 'config', 'channels', channel + '.yaml')
 
@@ -134,6 +139,9 @@ def scenario_tree(args, package_dir=PACKAGE_DIR):
     tree.set('/scenario/runtime', 'batch')   # the report says so; speed and step have no effect
     tree.set('/scenario/layout', conv.get('layout', 'node'))   # as the args say (batch runs no processes)
     tree.set('/scenario/mode', conv.get('mode', 'faithful'))
+    auv_speed = str(args.get('auv_speed', '') or '').strip()   # empty = the config files' speeds
+    if auv_speed:
+        tree.set('/scenario/auv_speed', float(auv_speed))
     if mode != 'faithful':
         tree.load('/scenario/improved', overlay)
     for node in [node_table.CLOCK] + nodes_param['global']:
@@ -151,6 +159,9 @@ def scenario_tree(args, package_dir=PACKAGE_DIR):
     for key in ('codec', 'auth'):
         if str(args.get(key, '')) != '':
             tree.set('/globalsync/' + key, conv[key])
+    if auv_speed:   # as scenario.launch and agent.launch set them
+        tree.set('/vehicle_simulator/max_speed', float(auv_speed))
+        tree.set('/globalsync/bid_cap_speed', float(auv_speed))
     keyfile, bag = str(args.get('keys', '') or ''), str(args.get('bag', '') or '')
     tree.set('/globalsync/keys', keyfile if not keyfile or keyfile.startswith('/') else
              os.environ.get('PWD', os.getcwd()) + '/' + keyfile)
@@ -166,6 +177,10 @@ def scenario_tree(args, package_dir=PACKAGE_DIR):
             for f in node_table.config_files(node):
                 tree.load('/%s/%s' % (agent, node), load_yaml(os.path.join(config, f)))
             nodes.append((agent, node))
+        if auv_speed:
+            for node, key in AUV_SPEED_KEYS:
+                if node in agent_nodes(nodes_param, agent == base):
+                    tree.set('/%s/%s/%s' % (agent, node, key), float(auv_speed))
     if str(args.get('set', '') or ''):
         overrides = apply_overrides(tree, str(args['set']))
         tree.set('/scenario/overrides', ','.join('%s=%s' % kv for kv in overrides))

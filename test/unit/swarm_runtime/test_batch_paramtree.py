@@ -34,6 +34,8 @@ def normalised(params):
      'time_limit:=100.5', 'duration:=0', 'step:=0.1',
      'mission:=%s/config/missions/small.yaml' % scenario_args.PACKAGE_DIR],
     [],
+    # auv_speed:= reaches the simulator, globalsync's bid cap and every agent's bid speed
+    ['agents:=2', 'auv_speed:=1.5'],
 ])
 def test_the_tree_and_nodes_are_the_launch_files(argv):
     live_params, live_nodes = live_tree(argv)
@@ -59,3 +61,36 @@ def test_a_namespace_reads_as_its_subtree_and_values_are_copies():
     assert tree.get('/a') == {'x': [1, 2], 'y': {'z': 1}}
     tree.get('/a/x').append(3)
     assert tree.get('/a/x') == [1, 2]
+
+
+def test_auv_speed_sets_the_simulator_and_every_speed_the_bids_assume():
+    tree, _ = scenario_tree(scenario_values(['agents:=2', 'auv_speed:=1.5']))
+    flat = tree.flat()
+    # the nodes that read a speed (vehicle_simulator, globalsync, bidding, auction); the other
+    # nodes that load config/mission.yaml keep an unread copy of bid_speed
+    readers = ('/vehicle_simulator/', '/globalsync/', '/bidding/', '/auction/')
+    speeds = {k: v for k, v in flat.items() if k.endswith(('/max_speed', '/bid_speed', '/bid_cap_speed'))
+              and any(r in k for r in readers)}
+    assert speeds == {'/vehicle_simulator/max_speed': 1.5, '/globalsync/bid_cap_speed': 1.5,
+                      '/BASE/auction/bid_speed': 1.5, '/robot1/auction/bid_speed': 1.5,
+                      '/robot2/auction/bid_speed': 1.5, '/robot1/bidding/bid_speed': 1.5,
+                      '/robot2/bidding/bid_speed': 1.5}
+    assert flat['/scenario/auv_speed'] == 1.5
+    # without it: the config files' speeds and nothing recorded
+    default = scenario_tree(scenario_values(['agents:=2']))[0].flat()
+    assert default['/vehicle_simulator/max_speed'] == 0.5 and '/scenario/auv_speed' not in default
+
+
+def test_auv_speed_in_the_agent_layout_sets_the_same_parameters():
+    live_params, _ = live_tree(['agents:=2', 'auv_speed:=2', 'layout:=agent'])
+    mine = scenario_tree(scenario_values(['agents:=2', 'auv_speed:=2', 'layout:=agent']))[0].flat()
+    mine.pop('/scenario/runtime')
+    assert normalised(mine) == normalised(live_params)
+    assert live_params['/robot1/bidding/bid_speed'] == 2.0
+
+
+def test_auv_speed_reaches_cbba_speed():
+    mode = os.path.join(scenario_args.PACKAGE_DIR, 'config', 'options', 'cbba.yaml')
+    flat = scenario_tree(scenario_values(['agents:=2', 'auv_speed:=1.5', 'mode:=' + mode]))[0].flat()
+    assert {k: v for k, v in flat.items() if k.endswith('/cbba/speed')} == \
+        {'/BASE/cbba/speed': 1.5, '/robot1/cbba/speed': 1.5, '/robot2/cbba/speed': 1.5}

@@ -100,6 +100,10 @@ def test_replaced_tick_hz_names_step(spec):
     ('mode:=/nonexistent/m.yaml', 'mode:=/nonexistent/m.yaml: file does not exist'),
     ('faults:=/nonexistent/f.yaml', 'faults:=/nonexistent/f.yaml: file not found'),
     ('--verbose', '--verbose: not an argument'),
+    ('auv_speed:=0', 'auv_speed:=0: out of range; valid: a number > 0 (m/s), or empty for the config files\' value'),
+    ('auv_speed:=-1.5', 'auv_speed:=-1.5: out of range; valid: a number > 0 (m/s)'),
+    ('auv_speed:=fast', 'auv_speed:=fast: not a number; valid: a number > 0 (m/s)'),
+    ('auv_speed:=inf', 'auv_speed:=inf: not a finite number; valid: a number > 0 (m/s)'),
 ])
 def test_bad_value_names_the_argument_as_typed(spec, token, expected):
     err = error(['agents:=1', token], spec, expected)
@@ -130,3 +134,16 @@ def test_make_variables_are_checked_by_their_make_names():
     assert sa.check_make(['AGENTS=0']).startswith('AGENTS=0: out of range')
     assert sa.check_make(['RUNTIME=batch', 'RUNTIME=live']) == ''
     assert sa.check_make(['RUNTIME=fast']) == 'RUNTIME=fast: unknown value; valid: live, batch'
+
+
+def test_auv_speed_is_empty_by_default_and_a_number_when_given(spec):
+    values, _ = sa.parse([], spec, PACKAGE)
+    assert values['auv_speed'] == ''          # the config files' speed (config/simulator.yaml)
+    values, given = sa.parse(['auv_speed:=1.5'], spec, PACKAGE)
+    assert values['auv_speed'] == 1.5 and sa.to_argv(values, given) == ['auv_speed:=1.5']
+
+
+def test_auv_speed_make_variable_is_checked():
+    assert sa.check_make(['AUV_SPEED=', 'AUV_SPEED=1.5']) == ''
+    assert sa.check_make(['AUV_SPEED=0']) == \
+        "AUV_SPEED=0: out of range; valid: a number > 0 (m/s), or empty for the config files' value"
