@@ -5,6 +5,7 @@ Mission file format
 ::
 
     name: default            # optional; defaults to the file's stem ("mission" for a dict)
+    area: [[xmin, ymin, zmin], [xmax, ymax, zmax]]   # optional; default: the area argument
     root: 0                  # id of the root meta-task
     tasks:
       - {id: 0, weight: 1.0, children: [1, 2]}        # root meta-task
@@ -30,7 +31,10 @@ Area
 ----
 ``load_mission(source, area)`` checks every position against ``area = ((xmin, ymin, zmin),
 (xmax, ymax, zmax))``, bounds included. ``DEFAULT_AREA`` is x, y in [-100, 100] m and z in
-[-50, 0] m (z up, the surface at 0), which covers the Test 4 range (links up to 100 m).
+[-50, 0] m (z up, the surface at 0), which covers the Test 4 range (links up to 100 m). A mission
+file's own top-level ``area`` (same form, finite numbers, min <= max) replaces the argument for
+that mission (a field-scale survey, config/missions/field.yaml); ``TaskTree.file_area`` keeps it
+and ``mission_text`` writes it back (a file without one is written as before).
 
 Errors
 ------
@@ -41,6 +45,7 @@ Effective value (Definition 1): a task's weight times the weight of every ancest
 including the root. ``chain_value`` computes it over any (possibly partial) set of tasks, so the
 ``Tasking`` view built from received messages uses the same definition.
 """
+import math
 import os
 from dataclasses import dataclass
 from typing import Optional, Tuple
@@ -53,7 +58,7 @@ from swarm_runtime.checks import UINT32_MAX
 DEFAULT_AREA = ((-100.0, -100.0, -50.0), (100.0, 100.0, 0.0))
 
 _TASK_KEYS = {'id', 'weight', 'children', 'position', 'parent'}
-_MISSION_KEYS = {'name', 'root', 'tasks'}
+_MISSION_KEYS = {'name', 'root', 'tasks', 'area'}
 
 
 class MissionError(ValueError):
@@ -103,14 +108,16 @@ def chain_value(tasks, task_id):
 class TaskTree:
     """A validated mission tree. Build it with `load_mission`; `add_branch` grows it at runtime.
 
-    Attributes: name, root (id), area, tasks (dict id -> Task, in file order).
+    Attributes: name, root (id), area, tasks (dict id -> Task, in file order), file_area (the
+    mission file's own area, or None when the area came from the argument).
     """
 
-    def __init__(self, name, root, tasks, area):
+    def __init__(self, name, root, tasks, area, file_area=None):
         self.name = name
         self.root = root
         self.tasks = tasks
         self.area = area
+        self.file_area = file_area
 
     def effective_value(self, task_id):
         """Definition 1 for a task of this tree; KeyError for an unknown id."""
@@ -182,21 +189,38 @@ def load_mission(source, area=DEFAULT_AREA):
     if not isinstance(data['tasks'], list) or not data['tasks']:
         raise MissionError('%s: tasks must be a non-empty list' % where)
     name = str(data.get('name', default_name))
+    if 'area' in data:      # the mission's own area replaces the argument
+        file_area = _check_area(data['area'], where, finite=True)
+        tree = _build(name, data['root'], data['tasks'], file_area, where)
+        tree.file_area = file_area
+        return tree
     return _build(name, data['root'], data['tasks'], _check_area(area, where), where)
 
 
 # ---------------------------------------------------------------------------- validation
 
+def _number(value):
+    """float(value) for a number (not a bool or text, which float() would also take)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError(value)
+    return float(value)
+
+
 def _one_line(err):
     return ' '.join(str(err).split())
 
 
-def _check_area(area, where):
+def _check_area(area, where, finite=False):
+    """((xmin, ymin, zmin), (xmax, ymax, zmax)) as floats; ``finite``: no inf or nan (a file's)."""
     try:
-        low, high = (tuple(float(v) for v in corner) for corner in area)
+        convert = _number if finite else float
+        low, high = (tuple(convert(v) for v in corner) for corner in area)
     except (TypeError, ValueError):
         raise MissionError('%s: area must be ((xmin, ymin, zmin), (xmax, ymax, zmax)), got %r'
                            % (where, area))
+    if finite and not all(math.isfinite(v) for v in low + high):
+        raise MissionError('%s: area must be ((xmin, ymin, zmin), (xmax, ymax, zmax)) with finite numbers,'
+                           ' got %r' % (where, area))
     if len(low) != 3 or len(high) != 3 or any(lo > hi for lo, hi in zip(low, high)):
         raise MissionError('%s: area must be ((xmin, ymin, zmin), (xmax, ymax, zmax)) with min <= max,'
                            ' got %r' % (where, area))
@@ -343,5 +367,55 @@ def mission_text(tree):
         if t.position is not None:
             entry['position'] = [float(v) for v in t.position]
         tasks.append(entry)
-    return yaml.safe_dump({'name': str(tree.name), 'root': int(tree.root), 'tasks': tasks},
-                          default_flow_style=None)
+    doc = {'name': str(tree.name), 'root': int(tree.root), 'tasks': tasks}
+    if getattr(tree, 'file_area', None) is not None:   # only a mission file's own area
+        doc['area'] = [[float(v) for v in corner] for corner in tree.file_area]
+    return yaml.safe_dump(doc, default_flow_style=None)
+
+
+# ---------------------------------------------------------------------------- scaling
+
+def scale_mission(tree, factor):
+    """A copy of ``tree`` with every horizontal distance times ``factor``: each waypoint's x and y
+    and the area's x, y bounds are scaled, depths (z) are kept (a survey 10x wider is not 10x
+    deeper). The tree, weights and ids are unchanged; the name gets ``_x<factor>`` and the copy
+    carries its area as its own (``file_area``), so it loads under the default area argument."""
+    factor = float(factor)
+    if not (math.isfinite(factor) and factor > 0.0):
+        raise MissionError('mission %s: scale must be a finite number > 0, got %r' % (tree.name, factor))
+
+    def scaled(p):
+        return (p[0] * factor, p[1] * factor, p[2])
+    tasks = {i: Task(t.id, t.parent, t.children, t.weight, t.metatask,
+                     None if t.position is None else scaled(t.position)) for i, t in tree.tasks.items()}
+    area = tuple(scaled(corner) for corner in tree.area)
+    return TaskTree('%s_x%g' % (tree.name, factor), tree.root, tasks, area, file_area=area)
+
+
+def main(argv=None):
+    """``python3 -m task_allocation.mission --scale F IN OUT``: write IN scaled by F to OUT."""
+    import argparse
+    parser = argparse.ArgumentParser(prog='python3 -m task_allocation.mission',
+                                     description='Write a mission file with every horizontal distance scaled.')
+    parser.add_argument('--scale', type=float, required=True, help='factor for x and y (z kept)')
+    parser.add_argument('source', help='mission file to scale')
+    parser.add_argument('output', help='mission file to write')
+    args = parser.parse_args(argv)
+    try:
+        tree = scale_mission(load_mission(args.source), args.scale)
+    except MissionError as err:
+        parser.exit(2, '%s\n' % err)
+    with open(args.output, 'w') as f:
+        f.write(scaled_header(args.source, args.scale) + mission_text(tree))
+    return 0
+
+
+def scaled_header(source, factor):
+    """The comment a scaled mission file starts with: what it is and how to make it again."""
+    return ('# %s x %g (horizontal distances and area; depths kept), generated by\n'
+            '#   python3 -m task_allocation.mission --scale %g %s OUT\n'
+            % (os.path.basename(source), factor, factor, source))
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

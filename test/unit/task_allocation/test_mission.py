@@ -5,10 +5,12 @@ import os
 import re
 
 import pytest
+import yaml
 
 from swarm_runtime.params import ParamError
 from task_allocation.mission import (DEFAULT_AREA, MissionError, Task, load_mission,
-                                     message_parent)
+                                     message_parent, mission_text, scale_mission)
+from task_allocation.mission import main as mission_main
 from task_allocation.tasking import (AUCTION, BAD_POSITION, BAD_WEIGHT, BIDDING, BiddingClock,
                                      SIMPLE_WITH_CHILDREN, Tasking, check_task_message,
                                      format_bidding_state, parse_bidding_state)
@@ -334,3 +336,87 @@ def test_bidding_clock_rejects_bad_periods():
         BiddingClock(0.0, 5.0)
     with pytest.raises(ParamError, match='auction_period'):
         BiddingClock(1.0, float('nan'))
+
+
+# ---- a mission's own area, scaling, the field mission
+
+def _with_area(area, position=(500.0, 0.0, -5.0)):
+    return {'root': 0, 'area': area, 'tasks': [{'id': 0, 'weight': 1, 'children': [1]},
+                                               {'id': 1, 'weight': 1, 'position': list(position)}]}
+
+
+def test_a_mission_file_area_replaces_the_argument_and_is_written_back():
+    tree = load_mission(_with_area([[-600, -600, -100], [600, 600, 0]]))
+    assert tree.area == tree.file_area == ((-600.0, -600.0, -100.0), (600.0, 600.0, 0.0))
+    again = load_mission(yaml.safe_load(mission_text(tree)))
+    assert again.file_area == tree.file_area
+    with pytest.raises(MissionError, match=r'task 1: position \[500.0, 0.0, -5.0\] is outside the area x\[-10, 10\]'):
+        load_mission(_with_area([[-10, -10, -10], [10, 10, 0]]))
+
+
+def test_a_mission_without_area_writes_no_area():
+    tree = load_mission(os.path.join(MISSIONS, 'small.yaml'))
+    assert tree.file_area is None and 'area' not in yaml.safe_load(mission_text(tree))
+
+
+@pytest.mark.parametrize('area, message', [
+    ([[0, 0, 0], [1, 1, float('nan')]], 'with finite numbers'),
+    ([[0, 0, 0], [1, 1, True]], r'area must be \(\(xmin'),
+    ([[0, 0, 0], [1, 1, '1']], r'area must be \(\(xmin'),
+    ([[0, 0], [1, 1]], 'with min <= max'),
+])
+def test_a_bad_file_area_is_one_line_naming_it(area, message):
+    with pytest.raises(MissionError, match=message) as err:
+        load_mission(_with_area(area))
+    assert str(err.value).startswith('mission mission: area must be ') and '\n' not in str(err.value)
+
+
+def test_scaling_multiplies_horizontal_distances_and_keeps_depths_and_values():
+    tree = load_mission(os.path.join(MISSIONS, 'default.yaml'))
+    big = scale_mission(tree, 10)
+    assert big.name == 'default_x10' and big.file_area == ((-1000.0, -1000.0, -50.0), (1000.0, 1000.0, 0.0))
+    for i, t in tree.tasks.items():
+        if t.position is not None:
+            x, y, z = t.position
+            assert big.tasks[i].position == pytest.approx((10 * x, 10 * y, z))
+        assert big.effective_value(i) == tree.effective_value(i)
+    with pytest.raises(MissionError, match='scale must be a finite number > 0, got 0.0'):
+        scale_mission(tree, 0)
+
+
+@pytest.mark.parametrize('factor', [10, 50])
+def test_the_scaled_default_missions_are_the_generators_output(tmp_path, factor):
+    source = 'config/missions/default.yaml'
+    out = tmp_path / 'scaled.yaml'
+    cwd = os.getcwd()
+    os.chdir(REPO)
+    try:
+        assert mission_main(['--scale', str(factor), source, str(out)]) == 0
+    finally:
+        os.chdir(cwd)
+    with open(os.path.join(MISSIONS, 'default_x%d.yaml' % factor)) as f:
+        assert f.read() == out.read_text(), 'regenerate: python3 -m task_allocation.mission --scale %d %s OUT' % (factor, source)
+
+
+def test_the_field_mission_is_a_km_survey_with_nested_weighted_meta_tasks():
+    tree = load_mission(os.path.join(MISSIONS, 'field.yaml'))
+    waypoints = [tree.tasks[i].position for i in tree.simple_tasks()]
+    assert len(waypoints) >= 32
+    xs, ys = [p[0] for p in waypoints], [p[1] for p in waypoints]
+    assert max(xs) - min(xs) == 1000.0 and max(ys) - min(ys) == 1000.0
+    nearest = min(math.dist(a, b) for a in waypoints for b in waypoints if a != b)
+    assert nearest > 100.0
+    depth = max(len(list(_ancestors(tree, i))) for i in tree.simple_tasks())
+    assert depth >= 3       # root -> survey -> block -> waypoint
+    assert {tree.effective_value(i) for i in tree.simple_tasks()} == {1.0, 2.0, 3.0}
+    with open(os.path.join(MISSIONS, '..', 'scenario.yaml')) as f:
+        base = yaml.safe_load(f)['base_position']
+    low, high = tree.file_area
+    assert all(lo <= b <= hi for lo, b, hi in zip(low, base, high))
+
+
+def _ancestors(tree, task_id):
+    parent = tree.tasks[task_id].parent
+    while parent is not None:
+        yield parent
+        parent = tree.tasks[parent].parent
