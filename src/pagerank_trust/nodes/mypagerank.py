@@ -8,7 +8,7 @@ Subscribes: in/TrustTable (IdValArray, trust x PageRank from other agents; bad a
 Publishes:  MyPagerank (std_msgs/Float32) and pageranks (IdValArray: every known agent's
   PageRank, ours included, for the authority check) at ~pagerank_rate
 Parameters (config/trust.yaml): ~damping, ~pagerank_rate (Hz sim), ~table_timeout (s, 0 =
-  never), ~max_entries; agent_name
+  never; a mode file may override it, config/options/field_timing.yaml), ~max_entries; agent_name
 """
 from std_msgs.msg import Float32
 
@@ -17,6 +17,7 @@ from pagerank_trust.pagerank import DistributedPageRank
 from pagerank_trust.validation import validate_idvals
 from pagerank_trust.convert import idval_array, idval_pairs
 from swarm_runtime.nodeutil import DropCounter, agent_set
+from swarm_runtime.options import option
 
 
 class MyPagerank(object):
@@ -25,7 +26,7 @@ class MyPagerank(object):
         self.agent = ctx.raw_param('agent_name')
         _, _, self.known = agent_set(ctx)
         self.max_entries = ctx.param('~max_entries', kind=int, low=1)
-        timeout = ctx.param('~table_timeout', low=0.0)
+        timeout = option(ctx, 'table_timeout', low=0.0)
         self.rank = DistributedPageRank(self.agent, ctx.param('~damping', low=0.0, high=1.0, high_open=True),
                                         agents=sorted(self.known), table_timeout=timeout or None)
         self.drops = DropCounter(ctx)

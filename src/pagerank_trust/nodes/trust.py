@@ -9,7 +9,8 @@ Subscribes: reward (IdVal: id = agent rewarded), in/TrustTable (IdValArray: the 
   (StateRelay: every agent's battery level, pagerank_trust.battery)
 Publishes:  TrustTable (IdValArray, id = this agent, data = normalised trust) at ~trust_rate;
   with ~battery_reward > 0 also reward (IdVal: each robot's battery reward, once a trust period)
-Parameters (config/trust.yaml): ~RewardExpiration (s), ~external_contact_timeout (s),
+Parameters (config/trust.yaml): ~RewardExpiration (s), ~external_contact_timeout (s) (a mode file
+  may override both: config/options/field_timing.yaml),
   ~base_trust, ~trust_rate (Hz sim), ~max_entries, ~battery_reward (0 = off), ~contact_fade (s, 0 = thesis; mode:=improved
   may override it, swarm_runtime.options); agent_name
 """
@@ -29,8 +30,8 @@ class Trust(object):
         self.agent = ctx.raw_param('agent_name')
         base, _, self.known = agent_set(ctx)
         self.max_entries = ctx.param('~max_entries', kind=int, low=1)
-        self.table = TrustTable(self.agent, ctx.param('~RewardExpiration', low=0.0, allow_inf=True),
-                                ctx.param('~external_contact_timeout', low=0.0, allow_inf=True),
+        self.table = TrustTable(self.agent, option(ctx, 'RewardExpiration', low=0.0, allow_inf=True),
+                                option(ctx, 'external_contact_timeout', low=0.0, allow_inf=True),
                                 base_id=base, base_trust=ctx.param('~base_trust', low=0.0),
                                 contact_fade=option(ctx, 'contact_fade', low=0.0))
         self.drops = DropCounter(ctx)

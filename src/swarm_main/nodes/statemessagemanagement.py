@@ -11,12 +11,14 @@ Publishes:  out/state (StateRelay), out/statestamp (IdStampArray), states (State
 Parameters (config/state_sync.yaml): ~send_rate, ~statestamp_rate, ~states_rate (Hz sim),
   ~relay_threshold (s), ~reward_k (0.5 < K < 1), ~max_entries, ~stamps_timeout (s: a neighbour
   whose timestamp list is older is no longer relayed to), ~states_all_up_to (agents: with more,
-  `states` carries only the states that changed since its last publish); agent_name
+  `states` carries only the states that changed since its last publish); agent_name. A mode file
+  may override ~relay_threshold and ~stamps_timeout (config/options/field_timing.yaml).
 """
 from adaptive_autonomy.msg import IdStampArray, IdVal, StateRelay
 from pagerank_trust.validation import validate_stamps
 from swarm_main.convert import stamp_array, stamp_pairs, state_msg, state_record
 from swarm_runtime.nodeutil import DropCounter, agent_set, scenario_nodes
+from swarm_runtime.options import option
 from swarm_main.state_sync import StateTable, validate_state
 
 
@@ -30,8 +32,8 @@ class StateMessageManagement(object):
         # Many agents: with more agents than this, `states` carries only the states that changed
         # (its readers keep the newest stamp per agent; (N+1)^2 copies a second told them nothing).
         self.changed_only = len(self.known) > ctx.param('~states_all_up_to', kind=int, low=1)
-        self.table = StateTable(self.agent, ctx.param('~relay_threshold', low=0.0), ctx.param('~reward_k'),
-                                stamps_timeout=ctx.param('~stamps_timeout', low=0.0, low_open=True))
+        self.table = StateTable(self.agent, option(ctx, 'relay_threshold', low=0.0), ctx.param('~reward_k'),
+                                stamps_timeout=option(ctx, 'stamps_timeout', low=0.0, low_open=True))
         self.drops = DropCounter(ctx)
         self.out_state = ctx.publisher('out/state', StateRelay, queue_size=1)
         self.out_stamps = ctx.publisher('out/statestamp', IdStampArray, queue_size=1)

@@ -29,7 +29,8 @@ Parameters (config/mission.yaml): ~rebroadcast_rate (Hz sim), ~send_jitter (0..1
 Recovery (/scenario/recovery true; off = the thesis): also subscribes states
   (adaptive_autonomy/StateRelay, every known state with its stamp) and every ~liveness_period
   releases the unfinished tasks of each owner that task_allocation.liveness finds lost (no state
-  for ~owner_timeout while this agent has heard others, ~contact_window, for ~contact_settle);
+  for ~owner_timeout while this agent has heard others, ~contact_window, for ~contact_settle;
+  a mode file may override these three, config/options/field_timing.yaml);
   the releases go through the authority check (Arbiter.release_lost) and out like any release.
   Received releases of a lost owner's task by another agent are accepted only in this mode.
 """
@@ -63,9 +64,9 @@ class Authority(object):
                             rule=option(ctx, 'arbitration', kind=str, choices=RULES),
                             orphan_release=self.recovery,
                             equal_authority=option(ctx, 'equal_authority', kind=str, choices=EQUAL_AUTHORITY))
-        liveness = OwnerLiveness(self.agent, ctx.param('~owner_timeout', low=0.0, low_open=True),
-                                 ctx.param('~contact_window', low=0.0, low_open=True),
-                                 ctx.param('~contact_settle', low=0.0), start=ctx.now())
+        liveness = OwnerLiveness(self.agent, option(ctx, 'owner_timeout', low=0.0, low_open=True),
+                                 option(ctx, 'contact_window', low=0.0, low_open=True),
+                                 option(ctx, 'contact_settle', low=0.0), start=ctx.now())
         period = ctx.param('~liveness_period', low=0.0, low_open=True)
         self.liveness = liveness if self.recovery else None
         if self.recovery:

@@ -95,9 +95,9 @@ class CbbaNode(object):
             ctx.subscribe('odom', Odometry, self.on_odom, queue_size=1)
         self.liveness = None
         if self.recovery:
-            self.liveness = OwnerLiveness(self.agent, ctx.param('~owner_timeout', low=0.0, low_open=True),
-                                          ctx.param('~contact_window', low=0.0, low_open=True),
-                                          ctx.param('~contact_settle', low=0.0), start=ctx.now())
+            self.liveness = OwnerLiveness(self.agent, option(ctx, 'owner_timeout', low=0.0, low_open=True),
+                                          option(ctx, 'contact_window', low=0.0, low_open=True),
+                                          option(ctx, 'contact_settle', low=0.0), start=ctx.now())
             ctx.subscribe('states', StateRelay, self.on_state, queue_size=len(self.known) * 2)
             ctx.timer(ctx.param('~liveness_period', low=0.0, low_open=True), self.on_liveness)
         ctx.timer(self.period, self.on_timer)
