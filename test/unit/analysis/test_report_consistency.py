@@ -147,11 +147,17 @@ def test_a_thesis_test_is_compared_and_any_other_run_says_why_not():
                            ({'codec': 'compact'}, 'codec compact (the thesis\'s packets are ROS-serialised: codec ros)'),
                            ({'auth': True}, 'authenticated frames (auth on)'), ({'recovery': 'true'}, 'recovery on'),
                            ({'faults': '/x/two.yaml'}, 'fault file /x/two.yaml'),
-                           ({'channel': 'mine'}, 'channel mine is none of the thesis\'s Tests 1-4')]:
+                           ({'channel': 'mine'}, 'channel mine is none of the thesis\'s Tests 1-4'),
+                           ({'auv_speed': 1.5}, 'AUV speed 1.5 m/s (the default is 0.5 m/s)')]:
         th = report.thesis_check(dict(m, config=dict(cfg, **change)))
         assert th['thesis_test'] is False and th['why_not'] == [reason], change
     th = report.thesis_check(dict(m, faults=[{'index': 1, 'kind': 'lose', 'subject': 'robot1', 'start': 15.0, 'end': None}]))
     assert th['why_not'] == ['1 fault in the bag (/scenario/faults)']
+    # auv_speed:= given at the default speed is still the thesis's test, and the table says it
+    assert report.thesis_check(dict(m, config=dict(cfg, auv_speed=0.5)))['thesis_test'] is True
+    rows = dict(report.what_ran_rows(dict(m, config=dict(cfg, auv_speed=1.5))))
+    assert rows['AUV speed'].startswith('1.5 m/s (auv_speed:=')
+    assert 'AUV speed' not in dict(report.what_ran_rows(m))
     # A bag whose /scenario predates mode, codec and auth: compared, and the report names the assumption.
     old = dict(cfg, mode=None, codec=None, auth=None, not_recorded=['mode', 'codec', 'auth'])
     assert report.thesis_check(dict(m, config=old))['assumed'] == ['mode', 'codec', 'auth']

@@ -203,3 +203,15 @@ def test_swarmfollow_moves_only_while_idle():
     ctx.deliver('executing', Bool(data=True))
     ctx.advance(3.0)
     assert len(ctx.published('destination')) == 1
+
+
+def test_the_scenario_description_records_auv_speed_only_when_given():
+    import yaml
+    from swarm_main.nodes.clock import scenario_description
+
+    def getter(params):
+        return lambda name, default=None: params.get(name, default)
+    plain = yaml.safe_load(scenario_description(getter({}), ['robot1']))
+    assert 'auv_speed' not in plain       # a run at the config files' speed: /scenario as before
+    given = yaml.safe_load(scenario_description(getter({'/scenario/auv_speed': 1.5}), ['robot1']))
+    assert given['auv_speed'] == 1.5 and dict(given, auv_speed=None) == dict(plain, auv_speed=None)

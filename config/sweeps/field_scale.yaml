@@ -1,0 +1,28 @@
+# Field scale, Test 2 channel only (the modem channel's points come with config/channels/micromodem.yaml):
+# the default mission x1, x10 and x50 (python3 -m task_allocation.mission --scale, horizontal
+# distances only), AUV speed 0.5 (config/simulator.yaml) and 1.5 m/s (auv_speed:=), faithful and
+# improved mode, 4 AUVs + BASE. Thesis conclusion 2: tasks too close, robots too fast for the market.
+# Each point's time limit is 5 x the makespan of the centralised plan of its mission and speed
+# (python3 -m analysis.central_plan MISSION --agents 4 --speed V, in brackets); a unit test
+# recomputes them (test/unit/swarm_runtime/test_field_scale_sweep.py). Long runs record lighter:
+# /channel/stats every 10 s and /diagnostics every 60 s (docs/missions.md#long-runs-record-lighter).
+# rosrun adaptive_autonomy sweep field_scale out:=results/field_scale [seeds:=0-4] [points:=...]
+description: field scale on the Test 2 channel, default mission x1/x10/x50, AUV speed 0.5/1.5 m/s, faithful and improved (4 AUVs)
+tests: [test2]
+seeds: 0-4
+defaults:
+  agents: 4
+  set: {/globalsync/stats_period: 10.0, /scenario/diagnostics/period: 60.0}
+points:
+  x1_v05_faithful: {mission: config/missions/default.yaml, auv_speed: 0.5, mode: faithful, time_limit: 640}   # [128.0 s]
+  x1_v05_improved: {mission: config/missions/default.yaml, auv_speed: 0.5, mode: improved, time_limit: 640}   # [128.0 s]
+  x1_v15_faithful: {mission: config/missions/default.yaml, auv_speed: 1.5, mode: faithful, time_limit: 214}   # [42.7 s]
+  x1_v15_improved: {mission: config/missions/default.yaml, auv_speed: 1.5, mode: improved, time_limit: 214}   # [42.7 s]
+  x10_v05_faithful: {mission: config/missions/default_x10.yaml, auv_speed: 0.5, mode: faithful, time_limit: 5904}   # [1180.7 s]
+  x10_v05_improved: {mission: config/missions/default_x10.yaml, auv_speed: 0.5, mode: improved, time_limit: 5904}   # [1180.7 s]
+  x10_v15_faithful: {mission: config/missions/default_x10.yaml, auv_speed: 1.5, mode: faithful, time_limit: 1968}   # [393.6 s]
+  x10_v15_improved: {mission: config/missions/default_x10.yaml, auv_speed: 1.5, mode: improved, time_limit: 1968}   # [393.6 s]
+  x50_v05_faithful: {mission: config/missions/default_x50.yaml, auv_speed: 0.5, mode: faithful, time_limit: 29672}   # [5934.4 s]
+  x50_v05_improved: {mission: config/missions/default_x50.yaml, auv_speed: 0.5, mode: improved, time_limit: 29672}   # [5934.4 s]
+  x50_v15_faithful: {mission: config/missions/default_x50.yaml, auv_speed: 1.5, mode: faithful, time_limit: 9891}   # [1978.1 s]
+  x50_v15_improved: {mission: config/missions/default_x50.yaml, auv_speed: 1.5, mode: improved, time_limit: 9891}   # [1978.1 s]
