@@ -449,7 +449,8 @@ def _main(argv, outcome):
                     'rostopic/rosnode' % uri)
         console.say('run_scenario: %s; node output in %s' % (
             ', '.join('%s %s' % (n, values[n]) for n in
-                      ('agents', 'channel', 'speed', 'seed', 'duration', 'time_limit', 'mission', 'layout')),
+                      ('agents', 'channel', 'speed', 'seed', 'duration', 'time_limit', 'mission', 'layout')
+                      + (('auv_speed',) if values.get('auv_speed', '') != '' else ())),
             log_path))
         launch_file = os.path.join(rospkg.RosPack().get_path('adaptive_autonomy'), 'launch', 'scenario.launch')
         console.capture()
