@@ -6,6 +6,9 @@
 # (python3 -m analysis.central_plan MISSION --agents 4 --speed V, in brackets); a unit test
 # recomputes them (test/unit/swarm_runtime/test_field_scale_sweep.py). Long runs record lighter:
 # /channel/stats every 10 s and /diagnostics every 60 s (docs/missions.md#long-runs-record-lighter).
+# At x1 the faithful mode's release alone takes 8 rounds of 20 s (one waypoint per meta-task per
+# round), so a 214 s limit (x1, 1.5 m/s) leaves it almost no time to finish (seed 0: 21 of 24
+# reached BASE by 214 s; improved: verified at 165.2 s).
 # rosrun adaptive_autonomy sweep field_scale out:=results/field_scale [seeds:=0-4] [points:=...]
 description: field scale on the Test 2 channel, default mission x1/x10/x50, AUV speed 0.5/1.5 m/s, faithful and improved (4 AUVs)
 tests: [test2]
