@@ -16,6 +16,8 @@ add_message_files(FILES
   IdVal.msg
   IdValArray.msg
   LinkStats.msg
+  ModemLinkStats.msg
+  ModemStats.msg
   StateRelay.msg
   Task.msg
   TaskStatus.msg

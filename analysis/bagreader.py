@@ -119,6 +119,8 @@ class RunData:
     # The monitor's log lines (/rosout, text after "monitor: "): what it counted and when
     monitor_log: list = field(default_factory=list)
     topic_counts: dict = field(default_factory=dict)   # {topic: messages in the bag}
+    # the last /channel/modem_stats (modem channel only): {'mac', 'rate', 'links': [{src, dst, counters}]}
+    modem: dict = None
 
 
 def bag_name(path):
@@ -226,7 +228,7 @@ _AGENT_TOPICS = set(_SERIES_TOPICS) | {'odom', 'TrustTable', 'bid', 'conflict', 
 
 def _wanted(topic):
     """Only the topics the analysis uses are deserialised (not the relayed in/ and out/ ones)."""
-    if topic in ('/scenario', '/channel/stats', '/BASE/in/taskstatus', '/BASE/state', '/scenario/faults',
+    if topic in ('/scenario', '/channel/stats', '/channel/modem_stats', '/BASE/in/taskstatus', '/BASE/state', '/scenario/faults',
                  '/rosout', '/BASE/mission_tree'):
         return True
     if _relayed_state(topic):
@@ -324,6 +326,11 @@ def fill_run(run, start, end, message_count, topic_counts, messages):
                    'starting': bool(msg.starting), 'index': int(msg.index)}
             if rec not in run.faults:
                 run.faults.append(rec)
+            continue
+        if topic == '/channel/modem_stats':   # cumulative: the last one counts
+            run.modem = {'mac': msg.mac, 'rate': msg.rate,
+                         'links': [{f: (getattr(ln, f) if f in ('src', 'dst') else float(getattr(ln, f)))
+                                    for f in ln.__slots__} for ln in msg.links]}
             continue
         if topic == '/channel/stats':
             run.channel_messages += 1

@@ -692,3 +692,26 @@ def holdings(taskstatus, robots, simple=None, long_overlap=10.0):
             first = r['t']
     return {'held_by_two': sorted(ever_two), 'held_by_two_long': sorted(long_two),
             'first_complete_allocation': first}
+
+
+MODEM_COUNTERS = ('packets', 'packets_heard', 'frames', 'frames_lost', 'bytes_used', 'bytes_capacity',
+                  'dropped_ttl', 'dropped_collision', 'dropped_half_duplex', 'dropped_range',
+                  'dropped_frame_error', 'dropped_queue', 'dropped_fault')
+
+
+def modem_totals(modem):
+    """The modem channel's last /channel/modem_stats summed over links (None without one):
+    {'mac', 'rate', 'packets_sent' (each packet once), counter: sum over links, 'used_share'}."""
+    if not modem:
+        return None
+    links = modem['links']
+    out = {'mac': modem['mac'], 'rate': modem['rate'], 'links': len(links)}
+    for f in MODEM_COUNTERS:
+        out[f] = int(sum(ln[f] for ln in links))
+    # a packet is counted on every link from its source: once per source, the largest count
+    per_src = {}
+    for ln in links:
+        per_src[ln['src']] = max(per_src.get(ln['src'], 0), int(ln['packets']))
+    out['packets_sent'] = sum(per_src.values())
+    out['used_share'] = out['bytes_used'] / out['bytes_capacity'] if out['bytes_capacity'] else None
+    return out

@@ -55,6 +55,9 @@ a bag not on sim time (``time_origin`` = the bag start).
   latency_median, latency_p95, latency_max}} (metrics.state_delivery_by_band)
 * ``seed_metrics``: analysis.seedmetrics.compute (PageRank volatility, convergence, idle
   clumping, task vs auction time, duplicates) for the many-seed summary
+* ``modem`` (derived.modem_totals; null on the thesis's channel): the last /channel/modem_stats
+  summed over links: ``mac``, ``rate``, ``links``, ``packets_sent``, ``used_share`` and each
+  ModemLinkStats counter (packets, frames, bytes_used, bytes_capacity, dropped_<cause>)
 * ``nearest_neighbour_dt`` (s); ``figures`` (null when analysed without figures): {pagerank,
   task_utility, nearest_neighbour: file or
   null, trust: {agent: file}}
@@ -162,6 +165,7 @@ def compute(run, dt=1.0):
         'state_delivery': _state_delivery(run, scenario),
         'drop_causes': _causes_json(causes),
         'faults': derived.fault_spans(run.faults),
+        'modem': derived.modem_totals(run.modem),
         'time_origin': run.time_origin,
         'pagerank_reference': {
             'damping': damping, 'floor': floor, 'agents': n_agents,

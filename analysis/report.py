@@ -253,9 +253,13 @@ def what_ran_rows(m):
     rows.append(['agents', '%d AUVs (%s) + BASE' % (robot_count(m), fmt(robots))])
     rows.append(['seed', val('seed')])
     rows.append(['time limit', val('time_limit')])
-    rows.append(['channel', '%s: min dist %s m, max dist %s m, max %s bit/s, loss %s at max dist, queue %s'
-                 % (fmt(cfg.get('channel')), fmt(cfg.get('min_dist')), fmt(cfg.get('max_dist')),
-                    fmt(cfg.get('max_bps')), fmt(cfg.get('max_loss')), fmt(cfg.get('max_queue')))])
+    if m.get('modem'):   # the modem channel has no min_dist/max_dist (docs/modem.md)
+        rows.append(['channel', '%s: modem channel, mac %s, rate %s' % (
+            fmt(cfg.get('channel')), m['modem']['mac'], m['modem']['rate'])])
+    else:
+        rows.append(['channel', '%s: min dist %s m, max dist %s m, max %s bit/s, loss %s at max dist, queue %s'
+                     % (fmt(cfg.get('channel')), fmt(cfg.get('min_dist')), fmt(cfg.get('max_dist')),
+                        fmt(cfg.get('max_bps')), fmt(cfg.get('max_loss')), fmt(cfg.get('max_queue')))])
     rows.append(['clock', 'step %s s, channel tick %s s, speed factor %s%s'
                  % (fmt(cfg.get('step')), fmt(cfg.get('channel_tick')), fmt(cfg.get('speed')),
                     ' (no effect in batch)' if runtime == 'batch' else '')])
@@ -642,6 +646,23 @@ def recorder_note(m):
     return ''
 
 
+def modem_lines(m):
+    """The modem channel's totals (/channel/modem_stats, docs/modem.md); nothing on the thesis's channel."""
+    t = m.get('modem')
+    if not t:
+        return []
+    causes = ', '.join('%s %d' % (c, t['dropped_' + c]) for c in
+                       ('ttl', 'collision', 'half_duplex', 'range', 'frame_error', 'queue', 'fault'))
+    return ['## Modem channel\n',
+            'MAC %s, rate %s. %d packets sent (%d receptions over %d links, %d heard), %d frames '
+            '(%d lost); bytes used %d of %d capacity (%s). Records dropped per link by cause: %s. '
+            'The min_dist/max_dist figures and the queue numbers elsewhere in this report describe '
+            'the thesis\'s channel, not this one.\n'
+            % (t['mac'], t['rate'], t['packets_sent'], t['packets'], t['links'], t['packets_heard'], t['frames'],
+               t['frames_lost'], t['bytes_used'], t['bytes_capacity'],
+               _pct(t['used_share']) if t['used_share'] is not None else 'n/a', causes)]
+
+
 def render_report(m):
     """report.md text from a metrics dict (see ``analysis.pipeline`` for its schema)."""
     md = ['# %s\n' % title(m), health_line(m)]
@@ -662,6 +683,7 @@ def render_report(m):
                  fmt(m['duration']), m['messages'], time_base(m)))
 
     md.extend(fault_lines(m))
+    md.extend(modem_lines(m))
     md.append('## Monitor verdict\n')
     v = m['verdict']
     if v['text'] is None:

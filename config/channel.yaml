@@ -7,6 +7,7 @@ topics:
   bid: adaptive_autonomy/Bid
   taskstatus: adaptive_autonomy/TaskStatus
   task: adaptive_autonomy/Task
+model: linear        # linear: the thesis's channel (below) | modem: a field modem (~modem, docs/modem.md)
 min_dist: .inf       # m: full rate up to here
 max_dist: .inf       # m: rate falls linearly to 0 here; nothing gets through beyond
 max_bps: .inf        # bit/s at or below min_dist

@@ -5,7 +5,7 @@
        simulated clock and, optionally, a bag of every topic. Ends by itself after `duration`
        sim seconds (the clock exits and is required). -->
   <arg name="agents" default="3" doc="number of robots robot1..robotN, a whole number >= 1; BASE comes on top"/>
-  <arg name="channel" default="test2" doc="the acoustic channel: test1..test4 (config/channels/, the thesis's tests) or the path of a channel yaml"/>
+  <arg name="channel" default="test2" doc="the acoustic channel: test1..test4 (config/channels/, the thesis's tests), micromodem (a field modem, docs/modem.md) or the path of a channel yaml"/>
   <arg name="speed" default="5" doc="sim-time speed factor, a number > 0; 1 = real time"/>
   <arg name="seed" default="0" doc="seed of the channel's loss draws, a whole number >= 0: the same seed drops the same packets"/>
   <arg name="duration" default="600" doc="sim seconds after which the clock ends the launch by itself; 0 = never"/>

@@ -5,13 +5,16 @@ of swarm_main.channel.model: bit rate and loss fall with the distance between th
 
 Subscribes: /<agent>/out/<topic> for each agent and each ~topics entry (raw: a message of the
   wrong type or that does not deserialise is dropped and counted), /<robot>/odom
-Publishes:  /<agent>/in/<topic>, /channel/stats (adaptive_autonomy/ChannelStats)
+Publishes:  /<agent>/in/<topic>, /channel/stats (adaptive_autonomy/ChannelStats),
+  /channel/modem_stats (adaptive_autonomy/ModemStats, only with ~model modem)
 Parameters (config/channel.yaml, overlaid by config/channels/<test>.yaml):
   /agents or /robot_count: the agents (swarm_runtime.roster)
   ~topics (dict topic -> message type), ~min_dist, ~max_dist, ~max_bps (float or inf),
   ~max_loss (0..1), ~seed (int), ~max_queue (messages waiting per link, 0 = unbounded),
   ~queue_discipline (drop_newest | drop_oldest | per_topic: what a full queue does),
-  ~fixed_positions (dict agent -> [x, y, z] for agents without odometry), /base_position
+  ~model (linear: the thesis's channel above | modem: swarm_main.channel.modem, a field modem's
+  rates, TDMA or ALOHA, collisions and half duplex, set by ~modem (mapping, docs/modem.md); needs
+  codec compact), ~fixed_positions (dict agent -> [x, y, z] for agents without odometry), /base_position
   ([x, y, z], unless BASE is in ~fixed_positions), ~tick (float, sim s between channel
   updates), ~stats_period (float, sim s), ~stats_all_links_up_to (int, agents: with more, a
   large swarm, /channel/stats comes every stats_period * agents / this sim s and carries only
@@ -44,12 +47,13 @@ import yaml
 from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
-from adaptive_autonomy.msg import ChannelStats, FaultEvent, LinkStats
+from adaptive_autonomy.msg import ChannelStats, FaultEvent, LinkStats, ModemLinkStats, ModemStats
 from swarm_main.world import adversary as adv
 from swarm_main.channel import auth as authmod
 from swarm_main.world import fault_file
 from swarm_runtime.roster import check_known
 from swarm_main.channel.model import DISCIPLINES, Channel, LinkModel
+from swarm_main.channel import modem as modemmod
 from swarm_runtime.convert import point, stamp
 from swarm_runtime.nodeutil import agent_set, scenario_nodes
 from swarm_runtime.params import ParamError, parse_limit
@@ -60,6 +64,7 @@ from swarm_main.channel.wire import CODECS, Wire
 # The node that publishes out/<topic> in each agent: the channel waits at start-up for the
 # subscriptions whose publisher the scenario runs. The node table's ``publishes`` (a layer
 # above: swarm_runtime.node_table.publisher_of(), which test_node_table checks this against).
+MODELS = ('linear', 'modem')   # the thesis's channel (model.py) | a field modem (modem.py)
 PUBLISHER_OF = {'state': 'statemessagemanagement', 'statestamp': 'statemessagemanagement',
                 'TrustTable': 'trusttimespagerank', 'bid': 'auction', 'taskstatus': 'authority',
                 'task': 'taskfeed', 'consensus': 'cbba'}
@@ -108,12 +113,27 @@ class GlobalSync(object):
         self.bounds = self.receiver_bounds(ctx, receiver_bounds)
         self.selfish = frozenset(f.agent for f in self.adv.selfish)
         checked = self.wire.framed or self.adv or self.bounds
-        self.channel = Channel(self.adv.channel_agents(), model, self.distance, seed=ctx.param('~seed', kind=int),
-                               max_queue=ctx.param('~max_queue', kind=int, low=0),
-                               queue_discipline=ctx.param('~queue_discipline', kind=str, choices=DISCIPLINES),
-                               blocked=self.faults.link_blocked if self.faults else None,
-                               extra_loss=self.extra_loss if self.faults.of_kind('loss') else None,
-                               accept=self.accept if checked else None)
+        max_queue = ctx.param('~max_queue', kind=int, low=0)
+        discipline = ctx.param('~queue_discipline', kind=str, choices=DISCIPLINES)
+        blocked = self.faults.link_blocked if self.faults else None
+        extra_loss = self.extra_loss if self.faults.of_kind('loss') else None
+        accept = self.accept if checked else None
+        self.modem = ctx.param('~model', kind=str, choices=MODELS) == 'modem'
+        if self.modem:
+            if self.wire.kind == 'ros':
+                raise ParamError("parameter ~codec: invalid value 'ros' with model modem (ROS serialisation "
+                                 "does not fit 32 B modem frames; use codec compact)")
+            cfg = modemmod.ModemConfig(ctx.raw_param('~modem'), agents, ctx.param('~seed', kind=int))
+            self.channel = modemmod.ModemChannel(
+                self.adv.channel_agents(), cfg, self.distance, seed=ctx.param('~seed', kind=int),
+                blocked=blocked, extra_loss=extra_loss, accept=accept,
+                overhead=authmod.OVERHEAD if self.wire.auth else 0)   # authentication per packet
+            ctx.loginfo('globalsync: modem channel, mac %s, rate %s', cfg.mac.kind, cfg.rate)
+            self.modem_pub = ctx.publisher('/channel/modem_stats', ModemStats, queue_size=10)
+        else:
+            self.channel = Channel(self.adv.channel_agents(), model, self.distance, seed=ctx.param('~seed', kind=int),
+                                   max_queue=max_queue, queue_discipline=discipline, blocked=blocked,
+                                   extra_loss=extra_loss, accept=accept)
         self.fault_events = self.faults.events()
         self.fault_sent = 0   # fault_events[:fault_sent] are published
         self.fault_pub = ctx.publisher('/scenario/faults', FaultEvent, queue_size=20, latch=True)
@@ -239,7 +259,12 @@ class GlobalSync(object):
             self.ctx.logwarn_throttle(5.0, 'globalsync: dropped unencodable message on /%s/out/%s (%s); %d so far'
                                       % (src, topic, err, self.malformed))
             return
-        self.channel.send(src, topic, payload, nbytes, now)
+        if self.modem:
+            # a relayed state goes after the agent's own (the modem's queue classes)
+            key = 'state_relayed' if topic == 'state' and msg.id != src else topic
+            self.channel.send(src, topic, payload, nbytes, now, key=key)
+        else:
+            self.channel.send(src, topic, payload, nbytes, now)
 
     def extra_loss(self, src, dst, t):
         return self.faults.extra_loss(t, src, dst)
@@ -292,9 +317,29 @@ class GlobalSync(object):
             ln.distance, ln.bps = dist, self.channel.model.bps(dist)
             out.links.append(ln)
         self.stats_pub.publish(out)
+        if self.modem:
+            self.modem_pub.publish(self.modem_stats(now))
         if self.adv_pub is not None:
             summary = dict(self.adv.summary(), **self.bounds.summary()) if self.bounds else self.adv.summary()
             self.adv_pub.publish(String(data=yaml.safe_dump(summary, default_flow_style=True)))
+
+    def modem_stats(self, now):
+        cfg = self.channel.config
+        out = ModemStats(stamp=stamp(now), mac=cfg.mac.kind, rate=str(cfg.rate))
+        drops = {}
+        for (src, dst, _topic), s in self.channel.stats.items():
+            d = drops.setdefault((src, dst), dict.fromkeys(modemmod.CAUSES, 0))
+            for cause in modemmod.CAUSES:
+                d[cause] += getattr(s, 'dropped_' + cause)
+        for (src, dst), c in sorted(self.channel.links.items()):
+            ln = ModemLinkStats(src=src, dst=dst)
+            ln.packets, ln.packets_heard, ln.frames, ln.frames_lost = c.packets, c.packets_heard, c.frames, c.frames_lost
+            ln.bytes_used, ln.bytes_capacity = c.bytes_used, c.bytes_capacity
+            for cause, n in drops.get((src, dst), dict.fromkeys(modemmod.CAUSES, 0)).items():
+                setattr(ln, 'dropped_' + cause, n)
+            ln.distance = self.distance(src, dst)
+            out.links.append(ln)
+        return out
 
     def diagnostics(self, _now):
         """For swarm_runtime.diagnostics: bad messages and full-queue drops (loss and range drops
