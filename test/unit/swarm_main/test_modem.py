@@ -425,3 +425,25 @@ def test_view_and_diagnostics_work_on_a_modem_channel_without_min_dist():
     stats = [m for _, topic, m in ctx.publications if topic == '/channel/stats'][-1]
     state.on_links([(ln.src, ln.dst, ln.bps) for ln in stats.links])
     assert not [mk for mk in markers(state) if mk['ns'] == 'ranges']
+
+
+def test_saturated_aloha_hears_what_the_pure_aloha_formula_predicts():
+    # Three saturated nodes, packets of T = 3.5 s, chances every 40 s on average. A node skips
+    # the chances that fall in its own packet, so it starts packets at the rate 1 / (T + 40).
+    # A packet is heard at a receiver if neither the third node (collision) nor the receiver
+    # (half duplex) starts a packet within T either side: exp(-2 x 2 x rate x T) (pure ALOHA,
+    # Abramson's vulnerable period of two packet times) = 0.725. Seeds 1-5 give 0.69-0.76 over
+    # 15000 s; without half duplex or without collisions it would be 0.85.
+    cfg = config(rate=0, mac='aloha', mean_interval=40.0, queue=5, seed=3)
+    ch = channel(cfg, seed=3)
+    t = 0.0
+    while t < 15000.0:
+        for a in ('BASE', 'robot1', 'robot2'):
+            ch.send(a, 'state', a, 20, now=t)
+        ch.advance(t)
+        t += 1.0
+    links = ch.links.values()
+    heard = sum(ln.packets_heard for ln in links) / float(sum(ln.packets for ln in links))
+    rate = 1.0 / (3.5 + 40.0)
+    assert sum(ln.packets for ln in links) > 1800
+    assert heard == pytest.approx(math.exp(-4.0 * rate * 3.5), abs=0.05)
