@@ -557,8 +557,10 @@ class ModemChannel(object):
         self.medium = Medium(self.agents, distance, seed, sound_speed, blocked, extra_loss)
         self.blocked = blocked
         # an intruder (swarm_main.world.adversary) keeps no slot: random access, mean one slot
+        # (under ALOHA the agents' mean interval)
         outsiders = [a for a in self.agents if a not in config.mac.members]
-        extra = Aloha(getattr(config.mac, 'slot', 30.0), seed, outsiders) if outsiders else None
+        mean = config.mac.slot if config.mac.kind == 'tdma' else config.mac.mean_interval
+        extra = Aloha(mean, seed, outsiders) if outsiders else None
         self.tx = {}
         for a in self.agents:
             mac = extra if a in outsiders else config.mac
@@ -566,7 +568,7 @@ class ModemChannel(object):
         self.overhead = overhead
         self.stats = {}
         self.links = {(s, d): LinkCounters() for s in self.agents for d in self.agents if s != d}
-        self.packets = []      # every packet's (src, start, end, rate, used, capacity): tests, bench
+        self.packets = []      # every Packet sent, if keep_packets (tests)
         self.keep_packets = False
         self.now = -math.inf
         self._ready = []       # deliveries due while a send played the channel forward

@@ -447,3 +447,18 @@ def test_saturated_aloha_hears_what_the_pure_aloha_formula_predicts():
     rate = 1.0 / (3.5 + 40.0)
     assert sum(ln.packets for ln in links) > 1800
     assert heard == pytest.approx(math.exp(-4.0 * rate * 3.5), abs=0.05)
+
+
+def test_an_intruder_outside_the_tdma_order_gets_random_access_and_collides():
+    cfg = config(rate=0)
+    pos = {'BASE': (0, 0, 0), 'robot1': (15, 0, 0), 'robot2': (30, 0, 0), 'intruder': (5, 5, 0)}
+    ch = channel(cfg, positions(pos), agents=ROSTER[:3] + ['intruder'])
+    assert ch.tx['intruder'].mac.kind == 'aloha' and ch.tx['intruder'].mac.mean_interval == 30.0
+    t = 0.0
+    while t < 900.0:
+        for a in ('BASE', 'robot1', 'robot2', 'intruder'):
+            ch.send(a, 'state', a, 20, now=t)
+        ch.advance(t)
+        t += 1.0
+    assert any(p.src == 'intruder' for p in ch.packets)
+    assert sum(s.dropped_collision for s in ch.stats.values()) > 0
