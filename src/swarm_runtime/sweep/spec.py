@@ -15,6 +15,7 @@ import os
 
 import yaml
 
+from swarm_runtime import launch_args
 from swarm_runtime.launch_args import package_dir
 
 TOP_KEYS = ('description', 'tests', 'seeds', 'layout', 'figures', 'keep_bags', 'wall_limit', 'summary',
@@ -27,7 +28,12 @@ TABLES = ('sensitivity', 'faults', 'improved', 'fidelity')
 OPTIONS = ('out', 'engine', 'jobs', 'scheduler', 'tests', 'seeds', 'points', 'fresh', 'keep_bags', 'figures',
            'wall_limit')
 ENGINES = ('local', 'dask')
-TESTS = ('test1', 'test2', 'test3', 'test4')
+TESTS = ('test1', 'test2', 'test3', 'test4')   # the thesis's tests: the default
+
+
+def channels():
+    """Every channel a sweep may name: the thesis's tests and config/channels/*.yaml."""
+    return tuple(TESTS) + tuple(c for c in launch_args.channel_names() if c not in TESTS)
 
 
 class SweepError(ValueError):
@@ -132,8 +138,8 @@ def load(path, opts=None):
     s = {}
     s['tests'] = _list(opts.get('tests', doc.get('tests', list(TESTS))), 'tests')
     for t in s['tests']:
-        if t not in TESTS:
-            raise SweepError('tests: %s: valid: %s' % (t, ', '.join(TESTS)))
+        if t not in channels():
+            raise SweepError('tests: %s: valid: %s' % (t, ', '.join(channels())))
     s['seeds'] = parse_seeds(opts.get('seeds', doc.get('seeds', '0-19')), 'seeds')
     s['layout'] = doc.get('layout', '{point}/{test}')
     if not isinstance(s['layout'], str) or '{test}' not in s['layout']:
@@ -235,8 +241,8 @@ def _point_tasks(sweep, name, point, key, base):
         raise SweepError('%s: bag and seed are the sweep\'s' % key)
     tests = s['tests'] if 'tests' not in point else [t for t in _list(point['tests'], key + '.tests') if t in s['tests']]
     for t in _list(point.get('tests', s['tests']), key + '.tests'):
-        if t not in TESTS:
-            raise SweepError('%s.tests: %s: valid: %s' % (key, t, ', '.join(TESTS)))
+        if t not in channels():
+            raise SweepError('%s.tests: %s: valid: %s' % (key, t, ', '.join(channels())))
     seeds = s['seeds'] if 'seeds' not in point or 'seeds' in sweep.opts else parse_seeds(point['seeds'], key + '.seeds')
     metrics = s['metrics'] + [m for m in _metrics(point.get('metrics'), key + '.metrics') if m not in s['metrics']]
     if not isinstance(point['set'], dict):

@@ -1,4 +1,5 @@
-"""config/sweeps/field_scale.yaml: it loads (12 points on Test 2, 5 seeds each), every point runs
+"""config/sweeps/field_scale.yaml: it loads (the scaled default mission on Test 2 and the modem channel, the
+field timing and the 1 km survey on the modem channel, 5 seeds each), every point runs
 4 AUVs with its mission, speed and mode, long runs record lighter, and each point's time limit is
 5 x the makespan of the centralised plan (analysis.central_plan) of its mission at its speed."""
 import math
@@ -21,11 +22,15 @@ def sweep(tmp_path_factory):
 
 def test_the_field_scale_sweep_loads_with_its_grid(sweep):
     s = sweep
-    assert len(s.tasks) == 12 * 5 and {t['test'] for t in s.tasks} == {'test2'}
-    grid = {(os.path.basename(t['args']['mission']), t['args']['auv_speed'], t['args']['mode'])
-            for t in s.tasks}
-    assert grid == {('default%s.yaml' % x, v, m) for x in ('', '_x10', '_x50') for v in ('0.5', '1.5')
-                    for m in ('faithful', 'improved')}
+    grid = {(t['test'], os.path.basename(t['args']['mission']), t['args']['auv_speed'],
+             os.path.basename(t['args']['mode'])) for t in s.tasks}
+    scaled = {(c, 'default%s.yaml' % x, v, m) for c in ('test2', 'micromodem') for x in ('', '_x10', '_x50')
+              for v in ('0.5', '1.5') for m in ('faithful', 'improved')}
+    timing = {('micromodem', 'default%s.yaml' % x, v, 'field_timing_improved.yaml')
+              for x in ('_x10', '_x50') for v in ('0.5', '1.5')}
+    survey = {('micromodem', 'field.yaml', '1.5', m) for m in ('improved', 'field_timing_improved.yaml')}
+    assert grid == scaled | timing | survey
+    assert len(s.tasks) == len(grid) * 5
     assert all(t['args']['agents'] == '4' for t in s.tasks)
     assert all(t['args']['set'] == '/globalsync/stats_period=10.0,/scenario/diagnostics/period=60.0'
                for t in s.tasks)

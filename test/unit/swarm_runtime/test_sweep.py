@@ -44,6 +44,13 @@ def test_a_bad_sweep_file_or_option_names_its_key(tmp_path, extra, opts, message
         load(tmp_path, BASE + extra, **opts)
 
 
+def test_a_sweep_may_run_any_channel_file_of_the_package(tmp_path):
+    s = load(tmp_path, BASE, tests='micromodem', seeds='0')
+    assert [t['test'] for t in s.tasks] == ['micromodem']
+    with pytest.raises(spec.SweepError, match=r'^tests: test9: valid: test1, test2, test3, test4, .*micromodem'):
+        load(tmp_path, BASE, tests='test9')
+
+
 def test_the_command_line_refuses_an_unknown_option():
     with pytest.raises(spec.SweepError, match='^colour:=red: unknown option'):
         spec.parse_options(['f.yaml', 'colour:=red'])
