@@ -119,6 +119,8 @@ class RunData:
     # The monitor's log lines (/rosout, text after "monitor: "): what it counted and when
     monitor_log: list = field(default_factory=list)
     topic_counts: dict = field(default_factory=dict)   # {topic: messages in the bag}
+    energy: dict = None            # the last /scenario/energy (energy model: the vehicle simulator's summary)
+    energy_released: list = field(default_factory=list)   # /<robot>/energy_released: {'t', 'robot', 'task'}
 
 
 def bag_name(path):
@@ -221,13 +223,13 @@ def open_bag(path):
 
 
 _AGENT_TOPICS = set(_SERIES_TOPICS) | {'odom', 'TrustTable', 'bid', 'conflict', 'taskstatus',
-                                       'mission_status'}
+                                       'mission_status', 'energy_released'}
 
 
 def _wanted(topic):
     """Only the topics the analysis uses are deserialised (not the relayed in/ and out/ ones)."""
     if topic in ('/scenario', '/channel/stats', '/BASE/in/taskstatus', '/BASE/state', '/scenario/faults',
-                 '/rosout', '/BASE/mission_tree'):
+                 '/rosout', '/BASE/mission_tree', '/scenario/energy'):
         return True
     if _relayed_state(topic):
         return True
@@ -319,6 +321,14 @@ def fill_run(run, start, end, message_count, topic_counts, messages):
             if not isinstance(run.scenario, dict):
                 run.scenario = None
             continue
+        if topic == '/scenario/energy':
+            try:
+                summary = yaml.safe_load(msg.data)
+            except yaml.YAMLError:
+                summary = None
+            if isinstance(summary, dict):
+                run.energy = summary
+            continue
         if topic == '/scenario/faults':   # globalsync repeats them for late recorders
             rec = {'t': msg.stamp.to_sec() - t0, 'kind': msg.kind, 'subject': msg.subject,
                    'starting': bool(msg.starting), 'index': int(msg.index)}
@@ -387,6 +397,8 @@ def fill_run(run, start, end, message_count, topic_counts, messages):
                                    'bid': float(msg.bid)})
         elif name == 'mission_status':
             run.mission_status.append((t, msg.data))
+        elif name == 'energy_released':
+            run.energy_released.append({'t': t, 'robot': agent, 'task': int(msg.data)})
         else:
             continue
         agents.add(agent)

@@ -692,3 +692,23 @@ def holdings(taskstatus, robots, simple=None, long_overlap=10.0):
             first = r['t']
     return {'held_by_two': sorted(ever_two), 'held_by_two_long': sorted(long_two),
             'first_complete_allocation': first}
+
+
+def energy(summary, released, tasks_completed):
+    """The energy model's outcome (None without it): ``summary`` the last /scenario/energy
+    (swarm_main.world.energy.Fleet.summary), ``released`` the /<robot>/energy_released records,
+    ``tasks_completed`` the tasks completed anywhere. Returns {'stranded' (robots out of energy
+    farther than home_radius from BASE), 'stranded_robots', 'depleted' (out of energy anywhere),
+    'used_wh' (all robots), 'per_task_wh' (used_wh / tasks completed, None with none), 'released'
+    (distinct robot-task releases by coming home: tasks re-auctioned because of energy),
+    'released_tasks' [[robot, task]], 'robots' (the summary's per-robot entries)}."""
+    if not isinstance(summary, dict):
+        return None
+    robots = summary.get('robots') or {}
+    out = {r: e.get('depleted') for r, e in robots.items() if isinstance(e, dict) and e.get('depleted')}
+    stranded = sorted(r for r, d in out.items() if d.get('stranded'))
+    used = sum(float(e.get('used_wh', 0.0)) for e in robots.values() if isinstance(e, dict))
+    pairs = sorted(set((r['robot'], r['task']) for r in released))
+    return {'stranded': len(stranded), 'stranded_robots': stranded, 'depleted': len(out), 'used_wh': used,
+            'per_task_wh': used / tasks_completed if tasks_completed else None,
+            'released': len(pairs), 'released_tasks': [list(p) for p in pairs], 'robots': robots}

@@ -162,6 +162,7 @@ def compute(run, dt=1.0):
         'state_delivery': _state_delivery(run, scenario),
         'drop_causes': _causes_json(causes),
         'faults': derived.fault_spans(run.faults),
+        'energy': derived.energy(run.energy, run.energy_released, completions.get('tasks_completed')),
         'time_origin': run.time_origin,
         'pagerank_reference': {
             'damping': damping, 'floor': floor, 'agents': n_agents,

@@ -33,6 +33,7 @@
       </node>
       <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="bidding" name="bidding" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+        <rosparam command="load" file="$(find adaptive_autonomy)/config/energy.yaml"/>
       </node>
       <node pkg="adaptive_autonomy" type="auction" name="auction" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
@@ -42,12 +43,14 @@
       </node>
       <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="execution" name="execution" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+        <rosparam command="load" file="$(find adaptive_autonomy)/config/energy.yaml"/>
       </node>
       <node unless="$(arg is_base)" pkg="adaptive_autonomy" type="swarmfollow" name="swarmfollow" required="true">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       </node>
       <node if="$(arg is_base)" pkg="adaptive_autonomy" type="monitor" name="monitor" required="true" output="screen">
         <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+        <rosparam command="load" file="$(find adaptive_autonomy)/config/energy.yaml"/>
       </node>
       <!-- END node_table: node layout -->
     </group>
@@ -64,11 +67,14 @@
       <rosparam command="load" ns="mypagerank" file="$(find adaptive_autonomy)/config/trust.yaml"/>
       <rosparam if="$(arg is_base)" command="load" ns="taskfeed" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam unless="$(arg is_base)" command="load" ns="bidding" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+      <rosparam unless="$(arg is_base)" command="load" ns="bidding" file="$(find adaptive_autonomy)/config/energy.yaml"/>
       <rosparam command="load" ns="auction" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam command="load" ns="authority" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam unless="$(arg is_base)" command="load" ns="execution" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+      <rosparam unless="$(arg is_base)" command="load" ns="execution" file="$(find adaptive_autonomy)/config/energy.yaml"/>
       <rosparam unless="$(arg is_base)" command="load" ns="swarmfollow" file="$(find adaptive_autonomy)/config/mission.yaml"/>
       <rosparam if="$(arg is_base)" command="load" ns="monitor" file="$(find adaptive_autonomy)/config/mission.yaml"/>
+      <rosparam if="$(arg is_base)" command="load" ns="monitor" file="$(find adaptive_autonomy)/config/energy.yaml"/>
       <!-- END node_table: agent layout -->
       <!-- BASE's process prints to the screen, as its taskfeed and monitor do in the node layout. -->
       <node if="$(arg is_base)" pkg="adaptive_autonomy" type="agent" name="agent" required="true" output="screen"/>

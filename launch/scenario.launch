@@ -51,6 +51,7 @@
   </node>
   <node pkg="adaptive_autonomy" type="vehicle_simulator" name="vehicle_simulator" required="true" output="screen">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/simulator.yaml"/>
+    <rosparam command="load" file="$(find adaptive_autonomy)/config/energy.yaml"/>
   </node>
   <node pkg="adaptive_autonomy" type="biddingstate" name="biddingstate" required="true">
     <rosparam command="load" file="$(find adaptive_autonomy)/config/mission.yaml"/>

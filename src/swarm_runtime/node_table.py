@@ -78,12 +78,13 @@ def _node(cls, runs, config=(), screen=False, publishes=(), uses=None, option=No
 
 
 MISSION = ['mission.yaml']
+ENERGY = ['energy.yaml']
 NODES = {
     'clock': _node('swarm_main.nodes.clock:Clock', 'global', ['clock.yaml'], screen=True),
     'globalsync': _node('swarm_main.nodes.globalsync:GlobalSync', 'global', ['channel.yaml'], screen=True,
                         uses={'receiver_bounds': 'task_allocation.bounds:Bounds'}),
     'vehicle_simulator': _node('swarm_main.nodes.vehicle_simulator:VehicleSimulator', 'global',
-                               ['simulator.yaml'], screen=True),
+                               ['simulator.yaml', 'energy.yaml'], screen=True),
     'biddingstate': _node('task_allocation.nodes.biddingstate:BiddingState', 'global', MISSION),
     'localstatemessage': _node('swarm_main.nodes.localstatemessage:LocalStateMessage', 'agent',
                                ['state_sync.yaml']),
@@ -96,16 +97,17 @@ NODES = {
     'movetogoal': _node('swarm_main.nodes.movetogoal:MoveToGoal', 'robot'),
     'taskfeed': _node('task_allocation.nodes.taskfeed:TaskFeed', 'base', MISSION, screen=True,
                       publishes=['task']),
-    'bidding': _node('task_allocation.nodes.bidding:Bidding', 'robot', MISSION, allocation='thesis'),
+    'bidding': _node('task_allocation.nodes.bidding:Bidding', 'robot', MISSION + ENERGY,
+                     allocation='thesis'),
     'auction': _node('task_allocation.nodes.auction:Auction', 'agent', MISSION, publishes=['bid'],
                      allocation='thesis'),
     'authority': _node('task_allocation.nodes.authority:Authority', 'agent', MISSION,
                        publishes=['taskstatus'], allocation='thesis'),
     'cbba': _node('task_allocation.nodes.cbba:CbbaNode', 'agent', MISSION + ['cbba.yaml'],
                   publishes=['consensus', 'taskstatus'], allocation='cbba'),
-    'execution': _node('task_allocation.nodes.execution:Execution', 'robot', MISSION),
+    'execution': _node('task_allocation.nodes.execution:Execution', 'robot', MISSION + ENERGY),
     'swarmfollow': _node('swarm_main.nodes.swarmfollow:SwarmFollow', 'robot', MISSION),
-    'monitor': _node('task_allocation.nodes.monitor:Monitor', 'base', MISSION, screen=True),
+    'monitor': _node('task_allocation.nodes.monitor:Monitor', 'base', MISSION + ENERGY, screen=True),
     'visualizer': _node('swarm_main.nodes.visualizer:Visualizer', 'global', ['visualizer.yaml'],
                         option='view'),
 }
@@ -388,8 +390,9 @@ def main(argv):
     if argv == ['--write']:
         for path in stale_files():
             full = os.path.join(PACKAGE_DIR, path)
+            text = generated_text(path)     # before open(, 'w'): a launch file's text is read from itself
             with open(full, 'w') as f:
-                f.write(generated_text(path))
+                f.write(text)
             if path.startswith('nodes/'):
                 os.chmod(full, 0o755)
             print('wrote %s' % path)

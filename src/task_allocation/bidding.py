@@ -34,6 +34,7 @@ completions). Bids and CostToSell still count the task.
 """
 import math
 
+from swarm_main.world.energy import route_length
 from task_allocation import planning, routing
 from task_allocation.auction import ChallengeTracker
 from task_allocation.status import apply_to_tasking
@@ -42,11 +43,12 @@ from task_allocation.messages import BoundedTasking
 
 BID_RULES = ('utility', 'makespan', 'finish_time')
 ROUTE_RULES = ('makespan', 'finish_time')
+MIN_MARGIN = 1e-3       # energy margin floor: a feasible bid stays finite
 
 
 class Bidder:
     def __init__(self, self_id, min_distance=planning.DEFAULT_MIN_DISTANCE, max_tasks=4096, bid_rule='utility',
-                 claim_hold=0.0, speed=1.0):
+                 claim_hold=0.0, speed=1.0, energy=None, base=(0.0, 0.0, 0.0), home_radius=0.0, rejoin=math.inf):
         if bid_rule not in BID_RULES:
             raise ValueError('bid_rule must be one of %s, got %r' % (', '.join(BID_RULES), bid_rule))
         self.self_id = self_id
@@ -59,6 +61,12 @@ class Bidder:
         self.challenges = ChallengeTracker()
         self._round = None
         self._bid_this_round = set()
+        self.energy = energy            # Budget or None (thesis)
+        self.base = tuple(float(v) for v in base)
+        self.home_radius = float(home_radius)
+        self.rejoin = float(rejoin)
+        self.energy_left = None         # J, as last heard
+        self.homing = False
 
     # -- inputs
 
@@ -92,13 +100,68 @@ class Bidder:
             return routing.route_plan(position, tasks, self.min_distance)
         return planning.greedy_plan(position, tasks, self.min_distance)
 
+    def on_energy(self, joules):
+        self.energy_left = float(joules)
+
+    def update_home(self, position):
+        """Energy-aware only: start or end coming home at ``position``; True if homing changed."""
+        if self.energy is None or self.energy_left is None:
+            return False
+        d = math.dist(position, self.base)
+        if not self.homing and self.energy.must_go_home(d, self.energy_left):
+            self.homing = True
+            return True
+        if self.homing and d <= self.home_radius and self.energy_left >= self.rejoin:
+            self.homing = False
+            return True
+        return False
+
+    def to_release(self):
+        """Own unfinished tasks to give back while homing (sorted ids); [] otherwise."""
+        return sorted(self.allocated()) if self.homing else []
+
+    def energy_distance(self, position, tasks):
+        """m of the route through ``tasks`` in this robot's plan order, then back to BASE."""
+        order = self.plan_order(position, tasks)
+        return route_length(position, [tuple(tasks[t][0]) for t in order], self.base)
+
+    def plan_order(self, position, tasks):
+        if self.bid_rule in ROUTE_RULES:
+            return routing.route(position, tasks)
+        return planning.greedy_plan(position, tasks, self.min_distance)[0]
+
+    def _energy_margin(self, position, allocated, task):
+        """(feasible?, margin m in (0, 1]) of adding ``task``; always (True, 1) without the option."""
+        if self.energy is None:
+            return True, 1.0
+        if self.energy_left is None or self.homing:
+            return False, 0.0
+        tasks = dict(allocated)
+        tasks[task[0]] = task[1]
+        m = self.energy.margin(self.energy_distance(position, tasks), self.energy_left)
+        return m >= 0.0, max(m, MIN_MARGIN)
+
     def _value(self, position, allocated, task, now):
         """(bid value, place it?) for `task` = (id, (position, value))."""
+        feasible, m = self._energy_margin(position, allocated, task)
+        if not feasible:
+            return 0.0, False
+        if self.energy is not None:
+            return self._energy_value(position, allocated, task, now, m)
         if self.bid_rule == 'makespan':
             return routing.insertion_bid(position, allocated, task), True
         if self.bid_rule == 'finish_time':
             return routing.finish_bid(-routing.insertion_bid(position, allocated, task), now, self.speed), True
         value = planning.bid_value(position, allocated, task, self.min_distance)
+        return value, value > 0
+
+    def _energy_value(self, position, allocated, task, now, m):
+        """The bid with the energy margin ``m`` in it (see the module docstring)."""
+        if self.bid_rule == 'makespan':
+            return routing.insertion_bid(position, allocated, task) / m, True
+        if self.bid_rule == 'finish_time':
+            return routing.finish_bid(-routing.insertion_bid(position, allocated, task) / m, now, self.speed), True
+        value = planning.bid_value(position, allocated, task, self.min_distance) * m
         return value, value > 0
 
     def bids(self, round_number, position, now=0.0):

@@ -33,6 +33,7 @@ class MissionMonitor:
         self._first = {}       # task -> (robot, arrival time) of its first completion report
         self._robots = {}      # task -> [robots in order of their first report]
         self._done = {}        # robot -> set of tasks it completed (note_done, ground truth)
+        self.energy = None     # the vehicle simulator's last energy summary (energy model only)
 
     def on_completed(self, task, robot, now):
         """Record a completion report. Returns True if it was new for this (task, robot).
@@ -118,5 +119,23 @@ class MissionMonitor:
         for robot, tasks in self.lost_work().items():
             lines.append('Lost work: %s completed %s but BASE never heard it from %s (robot lost)'
                          % (robot, ', '.join(map(str, tasks)), robot))
+        if self.energy is not None:
+            lines.append(self.energy_line(done))
         lines.append(self.verdict(now))
         return '\n'.join(lines)
+
+    def energy_line(self, done):
+        """One line from the energy summary (swarm_main.world.energy.Fleet.summary): stranded robots
+        (out of energy farther than home_radius from BASE), those out of energy at home, the energy used."""
+        robots = self.energy.get('robots', {})
+        out = {r: e['depleted'] for r, e in robots.items() if e.get('depleted')}
+        stranded = sorted(r for r, d in out.items() if d.get('stranded'))
+        used = sum(float(e.get('used_wh', 0.0)) for e in robots.values())
+        parts = ['Energy: %d robot%s stranded' % (len(stranded), '' if len(stranded) == 1 else 's')]
+        if stranded:
+            parts[0] += ' (%s)' % ', '.join('%s %.1f m from BASE at %.1f s' % (r, out[r]['distance_home'],
+                                                                                out[r]['time']) for r in stranded)
+        home = sorted(set(out) - set(stranded))
+        parts.append('%d out of energy at BASE%s' % (len(home), ' (%s)' % ', '.join(home) if home else ''))
+        parts.append('%.2f Wh used, %s Wh per task' % (used, '%.2f' % (used / done) if done else '-'))
+        return '; '.join(parts)

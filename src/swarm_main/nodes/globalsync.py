@@ -22,6 +22,8 @@ Faults: a lost robot's links and blacked-out links carry nothing and a fault's e
   messages, all counted as dropped_fault; each start and end of a fault is published on
   /scenario/faults (adaptive_autonomy/FaultEvent, latched), and every ~fault_repeat sim s all
   that happened so far again, so that a recorder that started late still has them.
+Energy model: a robot named on /scenario/depleted (std_msgs/String, comma-separated, from the
+  vehicle simulator) has run out of energy; nothing it sends afterwards is offered to the channel.
 Wire format (swarm_main.channel.wire): ~codec (ros | compact), ~auth (bool), ~keys (key file
   path; empty = keys derived from ~seed and written to keys.yaml next to ~output, the bag).
   (Receiver authority, the bound of a selfish claim, is the authority node's ~authority.)
@@ -135,6 +137,8 @@ class GlobalSync(object):
             if r not in fixed:
                 ctx.subscribe('/%s/odom' % r, Odometry, functools.partial(self.on_odom, r), queue_size=1,
                               required='vehicle_simulator' in nodes['global'])
+        self.depleted = frozenset()   # robots out of energy: their modem is dead
+        ctx.subscribe('/scenario/depleted', String, self.on_depleted, queue_size=1, required=False)
         self.adv_pub = (ctx.publisher('/channel/adversary', String, queue_size=1, latch=True)
                         if self.adv or self.bounds else None)
         ctx.timer(ctx.param('~tick', low=0.0, low_open=True), self.on_tick)
@@ -219,7 +223,12 @@ class GlobalSync(object):
     def on_odom(self, robot, msg):
         self.positions[robot] = point(msg.pose.pose.position)
 
+    def on_depleted(self, msg):
+        self.depleted = frozenset(a for a in msg.data.split(',') if a)
+
     def on_out(self, src, topic, msg, nbytes):
+        if src in self.depleted:
+            return
         if msg is None:   # untrusted input: count, warn, never crash
             self.malformed += 1
             self.ctx.logwarn_throttle(5.0, 'globalsync: dropped malformed message on /%s/out/%s (%s); %d so far'

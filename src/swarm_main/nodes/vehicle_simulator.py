@@ -12,18 +12,33 @@ Parameters (config/simulator.yaml): ~max_speed (m/s), ~rate (Hz sim, odometry),
   ~start_spacing m apart from ~start_origin), /scenario/faults (fault file, swarm_main.world.faults:
   a lost robot stops where it is while it is lost; it keeps publishing its odometry, its own
   nodes do not know it is lost)
+Energy model (config/energy.yaml ~energy_model, off = the thesis's percentage drain; swarm_main.world.energy):
+  each robot's battery drains by P(v) = k v^3 + hotel and by the bytes it offers on the channel
+  (subscribes /channel/stats, adaptive_autonomy/ChannelStats); /<robot>/battery is its percent of
+  ~capacity_wh. A robot whose charge reaches 0 stops for good; it is stranded if farther than
+  ~home_radius from /base_position. Also publishes /<robot>/energy (std_msgs/Float32, Wh left),
+  /scenario/energy (std_msgs/String, YAML: per robot Wh used, left, charged, bytes sent, depletion;
+  the stranded robots) at ~energy_rate and at each depletion, and /scenario/depleted
+  (std_msgs/String, latched: the depleted robots, comma-separated; globalsync silences them).
+  Subscribes /<robot>/home (std_msgs/Bool, from bidding, energy_aware): a robot coming home
+  recharges at ~recharge_power W within ~home_radius of BASE.
 """
 import functools
 import math
 
+import yaml
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
-from std_msgs.msg import Int32
+from std_msgs.msg import Bool, Float32, Int32, String
+
+from adaptive_autonomy.msg import ChannelStats
 
 from swarm_runtime.roster import check_known
 from swarm_main.world import fault_file
 from swarm_runtime.convert import stamp
+from swarm_main.world import energy
 from swarm_main.world.kinematics import Vehicle, quaternion_from_yaw_pitch
+from swarm_runtime.options import option
 from swarm_runtime.nodeutil import agent_set, scenario_nodes
 from swarm_runtime.params import ParamError
 from swarm_runtime.contract import EMPTY_MAPPING
@@ -71,9 +86,42 @@ class VehicleSimulator(object):
             self.battery_pubs[r] = ctx.publisher('/%s/battery' % r, Int32, queue_size=1)
             ctx.subscribe('/%s/goal' % r, PoseStamped, functools.partial(self.on_goal, r), queue_size=1,
                           required=goals_published)
+        # the energy keys are checked with the model off too: a bad value fails at start-up either way
+        fleet = self.energy_fleet(ctx, robots)
+        self.fleet = self.wire_energy(ctx, robots, fleet) if option(ctx, 'energy_model', kind=bool) else None
         self.last = None
         ctx.timer(1.0 / ctx.param('~rate', low=0.0, low_open=True), self.on_step)
         ctx.timer(1.0 / ctx.param('~battery_rate', low=0.0, low_open=True), self.on_battery)
+
+    @staticmethod
+    def energy_fleet(ctx, robots):
+        model = energy.model_from_params(ctx, option)
+        starts = energy.start_charges(energy.raw_option(ctx, 'start_charge'), robots, model.capacity)
+        fleet = energy.Fleet(model, starts, ctx.raw_param('/base_position'), option(ctx, 'home_radius', low=0.0),
+                             option(ctx, 'recharge_power', low=0.0))
+        fleet.rate = option(ctx, 'energy_rate', low=0.0, low_open=True)
+        return fleet
+
+    def wire_energy(self, ctx, robots, fleet):
+        self.energy_pubs = {r: ctx.publisher('/%s/energy' % r, Float32, queue_size=1) for r in robots}
+        self.summary_pub = ctx.publisher('/scenario/energy', String, queue_size=5)
+        self.depleted_pub = ctx.publisher('/scenario/depleted', String, queue_size=1, latch=True)
+        ctx.subscribe('/channel/stats', ChannelStats, self.on_stats, queue_size=10, required=False)
+        for r in robots:
+            ctx.subscribe('/%s/home' % r, Bool, functools.partial(self.on_home, r), queue_size=1, required=False)
+        ctx.timer(1.0 / fleet.rate, self.on_energy)
+        return fleet
+
+    def on_stats(self, msg):
+        self.fleet.sent((ln.src, ln.dst, ln.topic, ln.offered_bytes) for ln in msg.links)
+
+    def on_home(self, robot, msg):
+        (self.fleet.homing.add if msg.data else self.fleet.homing.discard)(robot)
+
+    def on_energy(self, now):
+        for r, b in self.fleet.batteries.items():
+            self.energy_pubs[r].publish(Float32(data=b.energy / energy.WH))
+        self.summary_pub.publish(String(data=yaml.safe_dump(self.fleet.summary(now), default_flow_style=True)))
 
     def on_goal(self, robot, msg):
         p = msg.pose.position
@@ -86,10 +134,27 @@ class VehicleSimulator(object):
         dt = 0.0 if self.last is None else now - self.last
         self.last = now
         for r, v in self.vehicles.items():
-            if not (self.faults and self.faults.is_lost(r, now)):
-                v.step(dt)
+            if self.fleet is not None and self.fleet.is_depleted(r):
+                v.velocity = (0.0, 0.0, 0.0)
+            elif not (self.faults and self.faults.is_lost(r, now)):
+                moved = v.step(dt)
+                if self.fleet is not None:
+                    self.drain(r, v, dt, moved, now)
+            elif self.fleet is not None:
+                self.drain(r, v, dt, 0.0, now)   # a lost robot still draws its hotel load
             self.odom_pubs[r].publish(odometry(v, now))
+
+    def drain(self, robot, vehicle, dt, moved, now):
+        if not self.fleet.step(robot, dt, moved / dt if dt > 0 else 0.0, vehicle.position, now):
+            return
+        vehicle.velocity = (0.0, 0.0, 0.0)
+        e = self.fleet.depleted[robot]
+        self.ctx.loginfo('vehicle_simulator: sim %.1f s: %s ran out of energy %.1f m from BASE%s', now, robot,
+                         e['distance_home'], ' (stranded)' if e['stranded'] else '')
+        self.depleted_pub.publish(String(data=','.join(sorted(self.fleet.depleted))))
+        self.summary_pub.publish(String(data=yaml.safe_dump(self.fleet.summary(now), default_flow_style=True)))
 
     def on_battery(self, _now):
         for r, v in self.vehicles.items():
-            self.battery_pubs[r].publish(Int32(data=int(round(v.battery))))
+            level = v.battery if self.fleet is None else self.fleet.batteries[r].percent
+            self.battery_pubs[r].publish(Int32(data=int(round(level))))

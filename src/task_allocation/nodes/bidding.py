@@ -18,18 +18,32 @@ Parameters (config/mission.yaml): ~min_distance (m, > 0), ~plan_rate (Hz sim), ~
   ~bid_rule (utility = thesis, makespan = insertion bids, finish_time = insertion bids as finish
   times), ~claim_hold (s, 0 = thesis); mode:=improved may override both; ~bid_speed (m/s, the
   speed finish_time assumes); agent_name
+Energy-aware (config/energy.yaml ~energy_aware, needs ~energy_model; off = the thesis): subscribes
+  energy (std_msgs/Float32, Wh left, from the vehicle simulator); bids only for tasks it can do and
+  still come back to /base_position with ~energy_reserve Wh, with the energy margin in the bid
+  (task_allocation.bidding); when what is left falls to the way home plus the reserve it comes
+  home: publishes home (std_msgs/Bool, latched, true) for execution and the vehicle simulator, and
+  releases its unfinished tasks (suggestion, adaptive_autonomy/TaskStatus "released", to the
+  authority check; each one also on energy_released, std_msgs/Int32, the task id). Its own
+  prediction is off by ~energy_estimate_error (a factor). With ~recharge_power > 0 it rejoins once
+  charged to ~rejoin_charge percent at home (within ~home_radius).
 """
+import math
+
 from nav_msgs.msg import Odometry
-from std_msgs.msg import Float32, Int32, String
+from std_msgs.msg import Bool, Float32, Int32, String
 
 from adaptive_autonomy.msg import Bid, Conflict, Task, TaskStatus
 from adaptive_autonomy.srv import Cost, CostResponse
 from swarm_runtime.convert import point
-from task_allocation.convert import bid_msg, receive_task, status_record
+from swarm_main.world import energy
+from task_allocation.convert import bid_msg, receive_task, status_msg, status_record
 from swarm_runtime.nodeutil import DropCounter
 from task_allocation.auction import Bid as BidRecord
 from swarm_runtime.options import option
+from swarm_runtime.params import ParamError
 from task_allocation.bidding import BID_RULES, Bidder
+from task_allocation.status import RELEASED, StatusRecord
 from task_allocation.tasking import BIDDING, parse_bidding_state
 
 
@@ -37,11 +51,11 @@ class Bidding(object):
     def __init__(self, ctx):
         self.ctx = ctx
         self.agent = ctx.raw_param('agent_name')
+        speed = ctx.param('~bid_speed', low=0.0, low_open=True)
         self.core = Bidder(self.agent, ctx.param('~min_distance', low=0.0, low_open=True),
                            ctx.param('~max_tasks', kind=int, low=1),
                            option(ctx, 'bid_rule', kind=str, choices=BID_RULES),
-                           option(ctx, 'claim_hold', low=0.0),
-                           ctx.param('~bid_speed', low=0.0, low_open=True))
+                           option(ctx, 'claim_hold', low=0.0), speed, **self.energy_options(ctx, speed))
         self.drops = DropCounter(ctx)
         self.position = None
         self.phase = None
@@ -59,6 +73,49 @@ class Bidding(object):
         ctx.subscribe('odom', Odometry, self.on_odom, queue_size=1)
         ctx.subscribe('/Biddingstate', String, self.on_bidding_state, queue_size=5)
         ctx.timer(1.0 / ctx.param('~plan_rate', low=0.0, low_open=True), self.on_timer)
+        self.released = set()
+        if self.core.energy is not None:
+            self.home_pub = ctx.publisher('home', Bool, queue_size=1, latch=True)
+            self.suggestion_pub = ctx.publisher('suggestion', TaskStatus, queue_size=100)
+            self.released_pub = ctx.publisher('energy_released', Int32, queue_size=20)
+            ctx.subscribe('energy', Float32, self.on_energy, queue_size=1)
+
+    @staticmethod
+    def energy_options(ctx, speed):
+        # checked with the option off too: a bad value fails at start-up either way
+        aware, on = option(ctx, 'energy_aware', kind=bool), option(ctx, 'energy_model', kind=bool)
+        model = energy.model_from_params(ctx, option)
+        budget = energy.Budget(model, speed, option(ctx, 'energy_reserve', low=0.0),
+                               option(ctx, 'energy_estimate_error', low=0.0, low_open=True))
+        rejoin = option(ctx, 'rejoin_charge', low=0.0, high=100.0) / 100.0 * model.capacity
+        recharge = option(ctx, 'recharge_power', low=0.0)
+        home_radius = option(ctx, 'home_radius', low=0.0)
+        if not aware:
+            return {}
+        if not on:
+            raise ParamError('parameter ~energy_aware: true needs ~energy_model true')
+        return {'energy': budget, 'base': ctx.raw_param('/base_position'), 'home_radius': home_radius,
+                'rejoin': rejoin if recharge > 0.0 else float('inf')}
+
+    def on_energy(self, msg):
+        if not math.isfinite(msg.data) or msg.data < 0.0:
+            return self.drops.drop('bad energy')
+        self.core.on_energy(msg.data * energy.WH)
+        if self.position is None:
+            return
+        now = self.ctx.now()
+        if self.core.update_home(self.position):
+            self.ctx.loginfo('energy: sim %.1f s: %s %s with %.2f Wh left', now, self.agent,
+                             'coming home' if self.core.homing else 'rejoins', msg.data)
+            self.home_pub.publish(Bool(data=self.core.homing))
+            self.released = set()
+        for task in self.core.to_release():
+            if task not in self.released:
+                self.released.add(task)
+                self.ctx.loginfo('energy: sim %.1f s: %s releases task %d', now, self.agent, task)
+                self.released_pub.publish(Int32(data=task))
+            self.suggestion_pub.publish(status_msg(StatusRecord(task, RELEASED, self.agent, self.agent, 0.0, 0.0,
+                                                                now)))
 
     def on_task(self, msg):
         receive_task(self.core.tasking, self.drops, msg)

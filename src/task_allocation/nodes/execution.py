@@ -12,6 +12,9 @@ Publishes:  destination (geometry_msgs/PointStamped, frame odom, at once when it
   completed (adaptive_autonomy/TaskStatus "completed", owner = this robot)
 Parameters (config/mission.yaml): ~tolerance (m, > 0), ~execution_rate (Hz sim), ~max_tasks;
   agent_name
+Energy-aware (config/energy.yaml ~energy_aware; off = the thesis): subscribes home (std_msgs/Bool,
+  from bidding); while true the destination is /base_position and executing stays true (swarmfollow
+  keeps quiet), whatever the plan says.
 """
 from geometry_msgs.msg import PointStamped
 from nav_msgs.msg import Odometry
@@ -22,6 +25,7 @@ from swarm_main.convert import point_stamped
 from swarm_runtime.convert import point
 from task_allocation.convert import receive_task, status_msg
 from swarm_runtime.nodeutil import DropCounter
+from swarm_runtime.options import option
 from swarm_runtime.params import ParamError
 from task_allocation.execution import Executor
 from task_allocation.messages import BoundedTasking
@@ -53,6 +57,14 @@ class Execution(object):
         ctx.subscribe('task', Task, self.on_task, queue_size=50, required=False)
         ctx.subscribe('in/task', Task, self.on_task, queue_size=50)
         ctx.timer(1.0 / ctx.param('~execution_rate', low=0.0, low_open=True), self.on_timer)
+        self.home = None    # BASE's position while coming home
+        if option(ctx, 'energy_aware', kind=bool):
+            self.base = tuple(float(v) for v in ctx.raw_param('/base_position'))
+            ctx.subscribe('home', Bool, self.on_home, queue_size=1, required=False)
+
+    def on_home(self, msg):
+        self.home = self.base if msg.data else None
+        self.step(self.ctx.now(), periodic=False)
 
     def on_task(self, msg):
         receive_task(self.tasking, self.drops, msg)
@@ -68,6 +80,14 @@ class Execution(object):
         self.step(now, periodic=True)
 
     def step(self, now, periodic):
+        if self.home is not None:
+            if periodic or self.destination != self.home:
+                self.destination_pub.publish(point_stamped(self.home, now))
+            self.destination = self.home
+            if periodic or not self.executing:
+                self.executing = True
+                self.executing_pub.publish(Bool(data=True))
+            return
         task = self.tasking.task(self.plan) if self.plan is not None else None
         position = task.position if task is not None and not task.metatask else None
         result = self.core.step(self.plan, position, self.position)

@@ -27,6 +27,9 @@ Faults (lost robots): for each robot a `lose` fault of /scenario/faults (swarm_m
   the monitor also subscribes /<robot>/completed (that robot's own completions, not over the
   channel: the scenario's ground truth) and the summary lists its lost work, tasks it completed
   that BASE never heard from it (MissionMonitor.lost_work).
+Energy model (config/energy.yaml ~energy_model): subscribes /scenario/energy (std_msgs/String, YAML
+  from the vehicle simulator, the world's ground truth like the lost robots above) and the summary
+  says how many robots are stranded, out of energy at BASE, and the energy used per task.
 Exit status: 0 MISSION VERIFIED, 1 MISSION NOT VERIFIED at ~time_limit; ended from outside it
 sets none (the node that ended the run gives the status).
 """
@@ -36,6 +39,7 @@ from std_msgs.msg import String
 from adaptive_autonomy.msg import TaskStatus
 from swarm_main.world import fault_file
 from swarm_runtime.nodeutil import DropCounter, agent_set
+from swarm_runtime.options import option
 from swarm_runtime.params import check
 from task_allocation.mission import MissionError
 from task_allocation.monitor import MissionMonitor
@@ -71,6 +75,8 @@ class Monitor(object):
         for robot in lost:
             ctx.subscribe('/%s/completed' % robot, TaskStatus,
                           lambda msg, robot=robot: self.on_done(robot, msg), queue_size=20, required=False)
+        if option(ctx, 'energy_model', kind=bool):
+            ctx.subscribe('/scenario/energy', String, self.on_energy, queue_size=5, required=False)
         ctx.timer(1.0, self.on_timer)
         ctx.on_shutdown(self.on_shutdown)
 
@@ -95,6 +101,14 @@ class Monitor(object):
                              now, msg.id, msg.owner, done, total)
         if self.core.verified and self.verdict is None:
             self.finish(now, 0)
+
+    def on_energy(self, msg):
+        try:
+            summary = yaml.safe_load(msg.data)
+        except yaml.YAMLError:
+            return self.drops.drop('bad energy summary')
+        if isinstance(summary, dict) and isinstance(summary.get('robots'), dict):
+            self.core.energy = summary
 
     def on_done(self, robot, msg):
         if msg.status == COMPLETED and msg.owner == robot:

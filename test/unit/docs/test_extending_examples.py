@@ -177,6 +177,7 @@ def test_load_aware_bidding_node_serves_the_rule():
     ctx.set_params({'/robot1/agent_name': 'robot1'})
     from swarm_runtime.fake_runtime import config as config_file
     ctx.set_params(config_file('mission.yaml'))
+    ctx.set_params(config_file('energy.yaml'))
     node = module.LoadAwareBidding(ctx)
     assert isinstance(node.core, module.LoadAwareBidder)
     assert node.core.min_distance == ctx.param('~min_distance') and node.core.tasking.max_tasks == ctx.param(

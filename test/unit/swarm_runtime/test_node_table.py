@@ -170,7 +170,7 @@ def test_each_node_publishes_on_out_exactly_what_the_table_says(monkeypatch):
 
 def test_a_config_file_another_node_loads_too_is_shared():
     assert node_table.shared_config('trust') == ['trust.yaml']              # mypagerank loads it too
-    assert node_table.shared_config('monitor') == ['mission.yaml']
+    assert node_table.shared_config('monitor') == ['mission.yaml', 'energy.yaml']
     assert node_table.shared_config('globalsync') == []                    # channel.yaml is its own
     assert node_table.shared_config('trusttimespagerank') == []
 

@@ -266,6 +266,7 @@ def test_option_files_hold_options_and_reauction_is_the_preset_with_reauction_on
     faithful = dict(config('mission.yaml'))
     faithful.update(config('trust.yaml'))
     faithful.update(config('cbba.yaml'))
+    faithful.update(config('energy.yaml'))
     for path in glob.glob(os.path.join(REPO, 'config', 'options', '*.yaml')):
         assert set(config(os.path.join('options', os.path.basename(path)))) <= set(faithful), path
     preset = config('improved.yaml')

@@ -94,3 +94,18 @@ def test_added_branch_grows_total_and_needs_completion():
     assert m.summary(130.0).splitlines()[-1].startswith('MISSION NOT VERIFIED')
     m.on_completed(20, 'robot2', 160.0)
     assert m.verified and m.mission_time == pytest.approx(60.0)
+
+
+def test_summary_counts_stranded_robots_from_the_energy_summary():
+    m = monitor()
+    m.on_completed(10, 'robot1', 110.0)
+    m.on_completed(11, 'robot2', 120.0)
+    m.energy = {'robots': {
+        'robot1': {'used_wh': 3.0, 'depleted': {'time': 400.0, 'distance_home': 56.4, 'stranded': True}},
+        'robot2': {'used_wh': 2.0, 'depleted': {'time': 420.0, 'distance_home': 6.1, 'stranded': False}},
+        'robot3': {'used_wh': 1.0, 'depleted': None}}}
+    lines = m.summary(now=500.0).splitlines()
+    assert lines[-2] == ('Energy: 1 robot stranded (robot1 56.4 m from BASE at 400.0 s); '
+                         '1 out of energy at BASE (robot2); 6.00 Wh used, 3.00 Wh per task')
+    assert lines[-1].startswith('MISSION NOT VERIFIED')
+    assert not any(line.startswith('Energy') for line in monitor().summary(now=1.0).splitlines())
