@@ -23,3 +23,11 @@ points:
   energy_aware: {mode: config/options/energy.yaml}
   aware_err_low: {mode: config/options/energy.yaml, set: {/*/bidding/energy_estimate_error: 0.8}}
   aware_err_high: {mode: config/options/energy.yaml, set: {/*/bidding/energy_estimate_error: 1.2}}
+  # where the estimate error breaks it: a larger error, and no reserve
+  aware_err_half: {mode: config/options/energy.yaml, set: {/*/bidding/energy_estimate_error: 0.5}}
+  aware_no_reserve: {mode: config/options/energy.yaml, set: {/*/bidding/energy_reserve: 0.0}}
+  aware_err_low_no_reserve: {mode: config/options/energy.yaml, set: {/*/bidding/energy_reserve: 0.0,
+                                                                    /*/bidding/energy_estimate_error: 0.8}}
+  # a smaller battery: 0.5 % (5 Wh)
+  energy_model_5wh: {mode: config/options/energy_model.yaml, set: {/vehicle_simulator/start_charge: 0.5}}
+  energy_aware_5wh: {mode: config/options/energy.yaml, set: {/vehicle_simulator/start_charge: 0.5}}
