@@ -168,6 +168,7 @@ def compute(run, dt=1.0):
         'drop_causes': _causes_json(causes),
         'faults': derived.fault_spans(run.faults),
         'modem': derived.modem_totals(run.modem),
+        'energy': derived.energy(run.energy, run.energy_released, completions.get('tasks_completed')),
         'time_origin': run.time_origin,
         'pagerank_reference': {
             'damping': damping, 'floor': floor, 'agents': n_agents,
