@@ -51,7 +51,7 @@ $(error $(VARIABLE_ERROR))
 endif
 endif
 
-.PHONY: all setup run reproduce sensitivity improved cbba test test-fast lint bench clean view replay faults wire fidelity
+.PHONY: all setup run reproduce sensitivity improved cbba field-scale test test-fast lint bench clean view replay faults wire fidelity
 all: run
 
 setup:
@@ -134,6 +134,17 @@ cbba: setup
 	  seeds:=$(CBBA_SEEDS) $(SWEEP_ENGINE) || echo "cbba: sweep status $$?"; \
 	  /usr/bin/python3 -m analysis.improved_table --peer results/cbba > results/cbba/table.md \
 	  && echo "cbba: table at results/cbba/table.md"
+
+## Field scale (docs/field-scale.md): the default mission x1/x10/x50 at 0.5 and 1.5 m/s on Test 2's and the
+## modem channel, faithful, improved and improved + field timing, and the 1 km survey, FIELD_SEEDS seeds
+## each (config/sweeps/field_scale.yaml; long: hours of sim time per seed at x50; a rerun skips the seeds
+## done; FIELD_POINTS=a,b runs some points) -> results/field_scale/table.md and table.png.
+FIELD_SEEDS ?= 0-4
+FIELD_POINTS ?=
+field-scale: setup
+	@source build/setup.bash && nice -n 10 rosrun adaptive_autonomy sweep config/sweeps/field_scale.yaml out:=results/field_scale \
+	  seeds:=$(FIELD_SEEDS) $(if $(FIELD_POINTS),points:=$(FIELD_POINTS)) $(SWEEP_ENGINE) || echo "field-scale: sweep status $$?"; \
+	  cat results/field_scale/table.md
 
 ## The fault table (owner liveness): Tests 1 and 4, no fault and the four fault files of config/faults/, faithful
 ## vs RECOVERY, FAULT_SEEDS seeds each (default 20), sweep config/sweeps/faults.yaml -> results/faults/faults.md.

@@ -15,6 +15,8 @@
 # 1 km survey (config/missions/field.yaml) there.
 description: field scale on the Test 2 and modem channels, default mission x1/x10/x50, AUV speed 0.5/1.5 m/s, faithful and improved (4 AUVs), and the 1 km survey
 tests: [test2, micromodem]
+tables:
+  - {kind: field_scale, out: table.md}   # analysis/field_scale.py: OUT/table.md and table.png
 seeds: 0-4
 defaults:
   agents: 4

@@ -138,5 +138,9 @@ def tables(sweep):
         elif kind == 'fidelity':
             path = os.path.normpath(os.path.join(s['out'], table.get('out', 'table.md')))
             fidelity_table(sweep, path)
+        elif kind == 'field_scale':
+            from analysis import field_scale
+            path = os.path.normpath(os.path.join(s['out'], table.get('out', 'table.md')))
+            field_scale.write(s['out'], sweep.points, path, layout=s['layout'])
         written.append((kind, path))
     return written
