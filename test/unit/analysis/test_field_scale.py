@@ -1,7 +1,6 @@
 """analysis.field_scale: the auction round of each mode, the waypoint spacing, and a point's row
 from its seeds' metrics.json (mission time against the central plan, exec/round, channel use)."""
 import json
-import math
 import os
 
 import pytest
