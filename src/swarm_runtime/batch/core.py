@@ -15,7 +15,8 @@ What is exact here and only approximate in the rospy runtime:
   nodes built after it, as a latched or connected-later topic does in ROS. Messages travel
   serialised: each subscriber gets the message as the wire would give it (float32 fields
   rounded, ``header.seq`` set per publisher from 1, as rospy does), deserialised once per
-  publish and shared (a callback must not modify a message it received).
+  publish and shared, also with later publishes of the same bytes (a callback must not modify a
+  message it received; ``Bus(check_received=True)`` fails a run that does).
 * A service call is a direct call of the server's handler (request and response are sent
   through their serialisation too); no server means ServiceUnavailable at once.
 * ``shutdown(code)`` of any node ends the run after the current event; then every node's
@@ -25,6 +26,9 @@ Nothing here reads the wall clock: the recorded bag depends only on the run's ar
 """
 import heapq
 import io
+from collections import deque
+
+_BytesIO = io.BytesIO
 import os
 import sys
 
@@ -40,7 +44,8 @@ class EventStorm(RuntimeError):
 
 
 class Scheduler(object):
-    """A heap of (time, seq, function, args); ``run`` calls them in (time, seq) order."""
+    """Events in (time, seq) order: a heap of (time, seq, function, args) for later times and a
+    FIFO of (function, args) for the current instant; ``run`` calls them in that order."""
 
     # Events at one sim time beyond this are a loop, not a scenario (a 10-robot Test 4 second
     # has a few thousand).
@@ -48,41 +53,54 @@ class Scheduler(object):
 
     def __init__(self):
         self.heap = []
+        # Events at the current time (every publish's delivery): each was scheduled after every
+        # heap event of this time, so they run after those, in scheduling order, without a heap
+        # push and pop each.
+        self.instant = deque()
         self.seq = 0
         self.now = 0.0
         self.stopped = False
         self.events = 0
 
     def at(self, time, fn, *args):
-        if time < self.now:
-            time = self.now   # never back in time
-        heapq.heappush(self.heap, (time, self.seq, fn, args))
-        self.seq += 1
+        if time <= self.now:   # never back in time
+            self.instant.append((fn, args))
+        else:
+            heapq.heappush(self.heap, (time, self.seq, fn, args))
+            self.seq += 1
 
     def stop(self):
         self.stopped = True
 
+    def pending(self):
+        return len(self.heap) + len(self.instant)
+
     def run(self, until=None):
-        """Run events until the heap is empty, ``stop()`` or the next event is after ``until``."""
-        heap, pop = self.heap, heapq.heappop
-        same, last = 0, None
-        while heap and not self.stopped:
-            if until is not None and heap[0][0] > until:
-                break
-            time, _, fn, args = pop(heap)
-            if time == last:
-                same += 1
-                if same > self.MAX_EVENTS_PER_INSTANT:
-                    raise EventStorm('more than %d events at sim time %.6f s' % (same - 1, time))
+        """Run events until none is left, ``stop()`` or the next event is after ``until``."""
+        heap, pop, instant, popleft = self.heap, heapq.heappop, self.instant, self.instant.popleft
+        limit = self.MAX_EVENTS_PER_INSTANT
+        same = 0
+        while not self.stopped:
+            if heap and heap[0][0] <= self.now:
+                fn, args = pop(heap)[2:]
+            elif instant:
+                fn, args = popleft()
+            elif heap:
+                if until is not None and heap[0][0] > until:
+                    break
+                self.now, _, fn, args = pop(heap)
+                same = 0
             else:
-                same, last = 0, time
-            self.now = time
+                break
+            same += 1
+            if same > limit + 1:
+                raise EventStorm('more than %d events at sim time %.6f s' % (limit, self.now))
             self.events += 1
             fn(*args)
 
 
 def serialize(msg):
-    buff = io.BytesIO()
+    buff = _BytesIO()
     msg.serialize(buff)
     return buff.getvalue()
 
@@ -92,7 +110,9 @@ class Topic(object):
 
     def __init__(self, name):
         self.name = name
-        self.subs = []          # [(ctx, msg_class, callback, raw, required)]
+        # ((ctx, msg_class, callback, raw, required), ...): a new tuple on each subscription, so
+        # a delivery iterates the subscribers of its start without a copy
+        self.subs = ()
         self.latched = None     # (msg_class, data) of the last latched message delivered
         self.publishers = []    # [ctx full names]
         self.types = set()
@@ -110,23 +130,41 @@ class Publisher(object):
     def publish(self, msg):
         if self.header:
             self.seq += 1
-            msg.header.seq = self.seq     # as rospy does for every message with a header
-            if msg.header.frame_id is None:
-                msg.header.frame_id = '0'
-        data = serialize(msg)
+            header = msg.header
+            header.seq = self.seq     # as rospy does for every message with a header
+            if header.frame_id is None:
+                header.frame_id = '0'
+        buff = _BytesIO()
+        msg.serialize(buff)
+        data = buff.getvalue()
         cls = type(msg)
         bus = self.bus
         if bus.recorder is not None:
             bus.recorder.write(self.topic.name, cls, data, bus.scheduler.now, self.callerid, self.latch)
-        bus.scheduler.at(bus.scheduler.now, bus.deliver, self.topic, cls, data, self.latch)
+        # at this sim time, after every event already scheduled for it (Scheduler.at)
+        bus.scheduler.instant.append((bus.deliver, (self.topic, cls, data, self.latch)))
+
+
+class MutatedMessage(RuntimeError):
+    """A node modified a message it received (``Bus(check_received=True)``)."""
 
 
 class Bus(object):
-    """Topics, services and the recorder of one run."""
+    """Topics, services and the recorder of one run.
 
-    def __init__(self, scheduler, recorder=None):
+    Received messages are shared: one deserialised message per publish for all its subscribers,
+    and one for every publish of the same type and bytes while it is in ``received`` (a relay
+    sends on the bytes it got; most repeats are relays). ``check_received``: after each callback
+    and at each reuse, the message must still serialise to the bytes it came from, else
+    MutatedMessage names the node (for tests: a node must not modify what it received)."""
+
+    RECEIVED_CACHE = 4096    # messages kept for reuse (cleared when full: memory stays bounded)
+
+    def __init__(self, scheduler, recorder=None, check_received=False):
         self.scheduler = scheduler
         self.recorder = recorder
+        self.check_received = check_received
+        self.received = {}       # (class, bytes) -> the deserialised message
         self.topics = {}
         self.services = {}       # resolved name -> (ctx, srv_class, handler)
         self.current = None      # the context whose code runs now (named when it raises)
@@ -142,10 +180,10 @@ class Bus(object):
         if latch:
             topic.latched = (cls, data)
         msg = None
-        for ctx, sub_class, callback, raw, _ in list(topic.subs):
+        for ctx, sub_class, callback, raw, _ in topic.subs:
             if ctx.ended:
                 continue
-            if sub_class._type != cls._type:
+            if sub_class is not cls and sub_class._type != cls._type:
                 if raw:
                     self.current = ctx
                     callback(None, 'type %s, expected %s' % (cls._type, sub_class._type))
@@ -156,12 +194,25 @@ class Bus(object):
                                ctx.full_name, topic.name, cls._type, sub_class._type)
                 continue
             if msg is None:
-                msg = cls().deserialize(data)
+                msg = self.received.get((cls, data))
+                if msg is None:
+                    if len(self.received) >= self.RECEIVED_CACHE:
+                        self.received.clear()
+                    msg = self.received[(cls, data)] = cls().deserialize(data)
+                elif self.check_received:
+                    self.check_unchanged(msg, data, topic, None)
             self.current = ctx
             if raw:
                 callback(msg, len(data))
             else:
                 callback(msg)
+            if self.check_received:
+                self.check_unchanged(msg, data, topic, ctx)
+
+    def check_unchanged(self, msg, data, topic, ctx):
+        if serialize(msg) != data:
+            raise MutatedMessage('%s modified a message it received on %s (received messages are shared: '
+                                 'copy before changing)' % (ctx.full_name if ctx else 'a node', topic.name))
 
     def call(self, ctx, name, srv_class, args):
         server = self.services.get(name)
@@ -233,13 +284,13 @@ class BatchContext(NodeContext):
 
     def _subscribe(self, topic, msg_class, callback, raw, required):
         t = self.bus.topic(self.resolve(topic))
-        t.subs.append((self, msg_class, callback, raw, required))
+        t.subs += ((self, msg_class, callback, raw, required),)
         self.subscriptions.append((t.name, msg_class, required))
         if t.latched is not None:
             # A latched message already delivered reaches a late subscriber as a new event.
             cls, data = t.latched
             sub = Topic(t.name)
-            sub.subs.append((self, msg_class, callback, raw, required))
+            sub.subs = ((self, msg_class, callback, raw, required),)
             self.bus.scheduler.at(self.bus.scheduler.now, self.bus.deliver, sub, cls, data, False)
 
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):

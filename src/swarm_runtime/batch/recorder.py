@@ -94,9 +94,11 @@ class BagWriter(object):
         self.connections.append(conn)
         return conn
 
-    def write(self, conn, secs, nsecs, data, new_connection=False):
+    def write(self, conn, secs, nsecs, data, new_connection=False, time=None):
+        """``time``: _PACK_LL(secs, nsecs) when the caller has it already."""
         chunk = self.chunk
-        time = _PACK_LL(secs, nsecs)
+        if time is None:
+            time = _PACK_LL(secs, nsecs)
         if chunk is None:
             chunk = self.chunk = bytearray()
             self.chunk_start = self.chunk_end = (secs, nsecs)
@@ -108,10 +110,15 @@ class BagWriter(object):
         index = self.chunk_index.get(cid)
         if index is None:
             index = self.chunk_index[cid] = bytearray()
-            self.chunk_counts[cid] = 0
-        index += time + _PACK_L(len(chunk))
-        self.chunk_counts[cid] += 1
-        chunk += conn.record_prefix + time + _PACK_L(len(data)) + data
+            self.chunk_counts[cid] = 1
+        else:
+            self.chunk_counts[cid] += 1
+        index += time
+        index += _PACK_L(len(chunk))
+        chunk += conn.record_prefix
+        chunk += time
+        chunk += _PACK_L(len(data))
+        chunk += data
         if len(chunk) > self.threshold:
             self._close_chunk()
 
@@ -160,7 +167,7 @@ class Recorder(object):
         self.topic_order = []     # topics by connection id
         self.count = 0
         self._last_now = None
-        self._last_time = None
+        self._last_time = None     # (secs, nsecs, packed) of _last_now
 
     def write(self, topic, cls, data, now, callerid, latch):
         entry = self.connections.get(topic)
@@ -175,10 +182,11 @@ class Recorder(object):
             entry = self.connections[topic] = (conn, cls)
             self.topic_order.append(topic)
         if now != self._last_now:
-            self._last_now, self._last_time = now, record_time(now)
-        secs, nsecs = self._last_time
+            secs, nsecs = record_time(now)
+            self._last_now, self._last_time = now, (secs, nsecs, _PACK_LL(secs, nsecs))
+        secs, nsecs, packed = self._last_time
         if self.bag is not None:
-            self.bag.write(entry[0], secs, nsecs, data, new)
+            self.bag.write(entry[0], secs, nsecs, data, new, packed)
         if self.keep:
             self.records.append((topic, entry[0].id, secs, nsecs, cls, data))
         self.count += 1

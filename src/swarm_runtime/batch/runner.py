@@ -65,12 +65,13 @@ class BatchRun(object):
     ``nodes``: [(namespace, node name)] to build instead of the launch's set; ``classes``:
     {node name: class} instead of swarm_runtime.node_table (both for tests). ``keep_records``:
     the recorder also holds every message in memory (``recorder.records``), with or without a
-    bag, for an analysis without a bag (swarm_runtime.batch.seed)."""
+    bag, for an analysis without a bag (swarm_runtime.batch.seed). ``check_received``: fail the
+    run (status 3) when a node modifies a message it received (core.Bus; slower, for tests)."""
 
     PROGRESS_PERIOD = 1.0    # sim s between /scenario/progress messages
 
     def __init__(self, args, bag=None, screen=None, verbose=False, nodes=None, classes=None, log_file=None,
-                 keep_records=False):
+                 keep_records=False, check_received=False):
         self.args = dict(args)
         self.screen = screen if screen is not None else sys.stdout
         self.log_file = log_file
@@ -83,7 +84,7 @@ class BatchRun(object):
         if bag or keep_records:
             from swarm_runtime.batch.recorder import Recorder
             self.recorder = Recorder(bag or None, keep=keep_records)
-        self.bus = Bus(self.scheduler, self.recorder)
+        self.bus = Bus(self.scheduler, self.recorder, check_received=check_received)
         self.contexts = []
         self.config_keys = {}
         self.nodes = {}

@@ -69,6 +69,71 @@ def test_publish_is_delivered_after_the_publishers_callback_at_the_same_sim_time
     assert log == [('published', 1.0), (1, 1.0), (2, 1.0)]
 
 
+def test_events_of_the_current_instant_run_after_those_already_scheduled_for_it():
+    s, seen = Scheduler(), []
+
+    def first():
+        seen.append('first')
+        s.at(s.now, seen.append, 'scheduled at 1.0 during 1.0')
+        s.at(0.5, seen.append, 'in the past: now')
+    s.at(1.0, first)
+    s.at(1.0, seen.append, 'second')
+    s.at(2.0, seen.append, 'later')
+    s.run(until=1.5)
+    assert seen == ['first', 'second', 'scheduled at 1.0 during 1.0', 'in the past: now'] and s.pending() == 1
+    s.run()
+    assert seen[-1] == 'later' and s.now == 2.0
+
+
+def test_equal_messages_are_deserialised_once_and_shared():
+    heard = []
+
+    class Pub(object):
+        def __init__(self, ctx):
+            pub = ctx.publisher('/n', Int32)
+            ctx.timer(1.0, lambda now: pub.publish(Int32(data=7)))
+
+    class Sub(object):
+        def __init__(self, ctx):
+            ctx.subscribe('/n', Int32, heard.append)
+            ctx.subscribe('/n', Int32, heard.append)
+    run({'p': Pub, 's': Sub}, [('', 'p'), ('', 's')], duration=3)
+    assert len(heard) == 6 and all(m is heard[0] and m.data == 7 for m in heard)
+
+
+def _mutating_listener(when):
+    kept = []
+
+    class Talker(object):
+        def __init__(self, ctx):
+            pub = ctx.publisher('/n', Int32)
+            ctx.timer(1.0, lambda now: pub.publish(Int32(data=7)))
+
+    class Listener(object):
+        def __init__(self, ctx):
+            ctx.subscribe('/n', Int32, self.on_msg)
+            ctx.timer(1.5, self.on_timer, oneshot=True)
+
+        def on_msg(self, msg):
+            if when == 'in the callback':
+                msg.data += 1
+            kept.append(msg)
+
+        def on_timer(self, now):
+            if when == 'later':
+                kept[0].data += 1    # found when the same message is received again
+    return {'talker': Talker, 'listener': Listener}
+
+
+def test_a_node_that_modifies_a_received_message_fails_the_checked_run(capsys):
+    for when, who in (('in the callback', '/robot1/listener'), ('later', 'a node')):
+        r = BatchRun(dict(ARGS, duration='5'), nodes=[('robot1', 'talker'), ('robot1', 'listener')],
+                     classes=_mutating_listener(when), screen=open('/dev/null', 'w'), check_received=True)
+        assert r.run() == 3
+        assert ('MutatedMessage: %s modified a message it received on /n' % who) in capsys.readouterr().err
+        assert run(_mutating_listener(when), [('robot1', 'talker'), ('robot1', 'listener')], duration=5)[1] == 1
+
+
 def test_names_resolve_as_in_ros():
     got = {}
 
