@@ -14,7 +14,8 @@ bookkeeping: record times never go back here, so the indexes are appends.
 
 ``Recorder(path, keep=False)``: ``path`` None writes no bag; ``keep`` holds every message
 (topic, sim time, class, bytes) in ``records`` for an analysis from memory
-(``analysis.bagreader.run_from_records``).
+(``analysis.bagreader.run_from_records``); a function of the topic for ``keep`` holds the bytes
+only of the topics it accepts (the others' records have None: counted and timed, not read).
 """
 import struct
 
@@ -74,7 +75,9 @@ class BagWriter(object):
         self.file = open(path, 'wb')
         self.threshold = CHUNK_THRESHOLD if chunk_threshold is None else chunk_threshold
         self.connections = []          # by id
-        self.chunks = []               # (pos, start (secs, nsecs), end, {conn id: count})
+        # each closed chunk's info record (op 6), as bytes: a long run has thousands of chunks of
+        # a connection count each, too many to keep as dicts
+        self.chunk_infos = []
         self.chunk = None              # bytearray of the open chunk's records
         self.chunk_start = self.chunk_end = None
         self.chunk_index = {}          # conn id -> bytearray of (time, offset) entries
@@ -131,7 +134,12 @@ class BagWriter(object):
         for cid, entries in self.chunk_index.items():
             f.write(_header([('op', b'\x04'), ('conn', _PACK_L(cid)), ('ver', _PACK_L(1)),
                              ('count', _PACK_L(self.chunk_counts[cid]))]) + _sized(bytes(entries)))
-        self.chunks.append((pos, self.chunk_start, self.chunk_end, self.chunk_counts))
+        counts = self.chunk_counts
+        self.chunk_infos.append(
+            _header([('op', b'\x06'), ('ver', _PACK_L(1)), ('chunk_pos', _PACK_Q(pos)),
+                     ('start_time', _PACK_LL(*self.chunk_start)), ('end_time', _PACK_LL(*self.chunk_end)),
+                     ('count', _PACK_L(len(counts)))])
+            + _sized(b''.join(_PACK_LL(cid, n) for cid, n in counts.items())))
         self.chunk, self.chunk_index, self.chunk_counts = None, {}, {}
 
     def close(self):
@@ -143,27 +151,26 @@ class BagWriter(object):
         index_pos = f.tell()
         for conn in self.connections:
             f.write(conn.record())
-        for pos, start, end, counts in self.chunks:
-            f.write(_header([('op', b'\x06'), ('ver', _PACK_L(1)), ('chunk_pos', _PACK_Q(pos)),
-                             ('start_time', _PACK_LL(*start)), ('end_time', _PACK_LL(*end)),
-                             ('count', _PACK_L(len(counts)))])
-                    + _sized(b''.join(_PACK_LL(cid, n) for cid, n in counts.items())))
+        for info in self.chunk_infos:
+            f.write(info)
         f.seek(self.header_pos)
-        self._file_header(index_pos, len(self.connections), len(self.chunks))
+        self._file_header(index_pos, len(self.connections), len(self.chunk_infos))
         f.close()
         self.file = None
 
 
 class Recorder(object):
     """Every publish of a run: into the bag at ``path`` (None: no bag), and with ``keep`` into
-    ``records`` [(topic, conn id, secs, nsecs, class, bytes)] in publish order."""
+    ``records`` [(topic, conn id, secs, nsecs, class, bytes)] in publish order (``keep`` a
+    function: bytes None for a topic it refuses)."""
 
     def __init__(self, path=None, keep=False):
         self.path = path
         self.bag = BagWriter(path) if path else None
-        self.keep = keep
+        self.keep = bool(keep)
+        self.keep_bytes = keep if callable(keep) else None
         self.records = [] if keep else None
-        self.connections = {}     # topic -> (_Connection, class)
+        self.connections = {}     # topic -> (_Connection, class, bytes kept)
         self.topic_order = []     # topics by connection id
         self.count = 0
         self._last_now = None
@@ -179,7 +186,7 @@ class Recorder(object):
                       'latching': '1' if latch else '0'}
             conn = (self.bag.connection(topic, header) if self.bag is not None
                     else _Connection(len(self.topic_order), topic, header))
-            entry = self.connections[topic] = (conn, cls)
+            entry = self.connections[topic] = (conn, cls, self.keep_bytes is None or bool(self.keep_bytes(topic)))
             self.topic_order.append(topic)
         if now != self._last_now:
             secs, nsecs = record_time(now)
@@ -188,7 +195,7 @@ class Recorder(object):
         if self.bag is not None:
             self.bag.write(entry[0], secs, nsecs, data, new, packed)
         if self.keep:
-            self.records.append((topic, entry[0].id, secs, nsecs, cls, data))
+            self.records.append((topic, entry[0].id, secs, nsecs, cls, data if entry[2] else None))
         self.count += 1
 
     def close(self):

@@ -66,3 +66,12 @@ def test_records_without_a_bag():
     assert record_time(0.0) == (0, 1)   # time 0 is no valid record time
     t = genpy.Time.from_sec(574.45)
     assert record_time(574.45) == (t.secs, t.nsecs)
+
+
+def test_records_keep_the_bytes_of_the_topics_asked_for_only():
+    rec = Recorder(None, keep=lambda topic: topic != '/b/value')
+    records = publishes()[:6]
+    for r in records:
+        rec.write(*r)
+    assert [(r[0], r[5]) for r in rec.records] == [(r[0], None if r[0] == '/b/value' else r[2]) for r in records]
+    assert [r[2:4] for r in rec.records] == [record_time(r[3]) for r in records]
