@@ -63,8 +63,9 @@ run: setup
 ## Tests 1-4 over SEEDS seeds each (default 20) on the batch runtime (sweep config/sweeps/reproduce.yaml;
 ## a rerun skips the seeds already done), JOBS worker processes (default: every core), then results/summary.md, summary.json and summary_*.png: medians and
 ## 95 % bootstrap intervals next to the thesis's numbers, and every claim with a verdict
-## (analysis/multiseed.py). Seed N of test T lands in results/T/seeds/seedN/ (bag, metrics.json,
-## report.md, figures). LIVE=1: the four tests once each as live ROS runs, as before.
+## (analysis/multiseed.py). Seed N of test T lands in results/T/seeds/seedN/ (metrics.json,
+## report.md, run.log; figures for seed 0; SWEEP_OPTS='keep_bags:=true figures:=true' for every
+## seed's bag and figures). LIVE=1: the four tests once each as live ROS runs, as before.
 SEEDS ?= 20
 JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 SENS_SEEDS ?= 5

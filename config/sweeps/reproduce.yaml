@@ -5,7 +5,7 @@ tests: [test1, test2, test3, test4]
 seeds: 0-19
 layout: "{test}/seeds"          # results/<test>/seeds/seed<N>/, as summarise_seeds reads them
 summary: claims
-figures: true                   # every seed's figures, as the batch runner drew them
+figures: false                  # seed 0's figures per test (summary.md links them); figures:=true: every seed's
 defaults:
   agents: 3
   mission: config/missions/default.yaml

@@ -65,7 +65,8 @@ class BatchRun(object):
     ``nodes``: [(namespace, node name)] to build instead of the launch's set; ``classes``:
     {node name: class} instead of swarm_runtime.node_table (both for tests). ``keep_records``:
     the recorder also holds every message in memory (``recorder.records``), with or without a
-    bag, for an analysis without a bag (swarm_runtime.batch.seed). ``check_received``: fail the
+    bag, for an analysis without a bag (swarm_runtime.batch.seed); a function of the topic: the
+    bytes only of the topics it accepts (recorder.Recorder). ``check_received``: fail the
     run (status 3) when a node modifies a message it received (core.Bus; slower, for tests)."""
 
     PROGRESS_PERIOD = 1.0    # sim s between /scenario/progress messages

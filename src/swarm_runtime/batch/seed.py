@@ -29,7 +29,7 @@ def run_seed(args, outdir, keep_bag=False, figures=False, verbose=False, log_nam
         sys.stderr = quiet     # every line is in the log; the caller prints one line per seed
         try:
             run = BatchRun(args, bag=bag if keep_bag else None, screen=quiet, verbose=verbose,
-                           log_file=log, keep_records=True)
+                           log_file=log, keep_records=analysed_topic())
             status = run.run()
         except KeyboardInterrupt:   # the bag is closed; nothing analysed
             status = 130
@@ -47,6 +47,13 @@ def run_seed(args, outdir, keep_bag=False, figures=False, verbose=False, log_nam
     verdict = (metrics or {}).get('verdict') or {}
     return {'status': status, 'verdict': verdict.get('text'), 'mission_time': verdict.get('time'),
             'wall_s': round(wall, 1), 'analysis_error': error, 'metrics': metrics}
+
+
+def analysed_topic():
+    """The recorder's ``keep``: the bytes of the topics the analysis reads, of the others only
+    that they were sent (counts and times: analysis.bagreader.run_from_records)."""
+    from analysis.bagreader import _wanted
+    return _wanted
 
 
 def analyse_records(records, outdir, figures=False, source=None):

@@ -1,10 +1,12 @@
 """One seed of a sweep: ``run_seed(task) -> result`` and ``run_isolated(task, wall_limit)``.
 
-``run_seed`` runs today's batch runner and bag analysis (swarm_runtime.batch.cli.seed_job:
-BatchRun, then analysis.pipeline) in a scratch folder and returns the folder's files as bytes
-(run.bag only with ``keep_bags``, the figures only with ``figures``) with the run's status. The
-files a task names travel in it (``materialise``): a worker needs the package, not the client's
-file system.
+``run_seed`` runs the batch runner and the analysis of its messages in memory
+(swarm_runtime.batch.seed.run_seed: BatchRun, then analysis.pipeline, no bag read back) in a
+scratch folder and returns the folder's files as bytes with the run's status: metrics.json,
+report.md and run.log; run.bag is written only with ``keep_bags``, the figures drawn only with
+``figures`` (the task's: spec.py sets it for every seed with ``figures: true``, else for the
+lowest seed of the sweep file's range per point and test). The files a task names travel in it
+(``materialise``): a worker needs the package, not the client's file system.
 
 ``run_isolated`` is what the engines call: ``run_seed`` in a subprocess of its own
 (``python3 -m swarm_runtime.sweep.seed``) with PYTHONHASHSEED=0, whatever the worker's
@@ -58,22 +60,20 @@ def materialise(task, root=None):
 def run_seed(task):
     """The seed in this process; {'status', 'verdict', 'mission_time', 'wall_s', 'analysis_error',
     'workdir', 'files': {name: bytes}}. Needs PYTHONHASHSEED pinned for a reproducible bag."""
-    from swarm_runtime.batch.cli import seed_job
+    from swarm_runtime.batch.seed import run_seed as batch_seed
     args = materialise(task)
     work = tempfile.mkdtemp(prefix='sweep_seed_')
     try:
-        r = seed_job((args, task['seed'], work, False))
         folder = os.path.join(work, 'seed%d' % task['seed'])
+        r = batch_seed(dict(args, seed=str(task['seed'])), folder, keep_bag=task['keep_bags'],
+                       figures=task['figures'])
         files = {}
         for name in sorted(os.listdir(folder)):
-            if name == 'run.bag' and not task['keep_bags']:
-                continue
-            if name.endswith('.png') and not task['figures']:
-                continue
             with open(os.path.join(folder, name), 'rb') as f:
                 files[name] = f.read()
-        r.update(workdir=folder, files=files, timeout=False)
-        return r
+        return {'seed': task['seed'], 'status': r['status'], 'verdict': r['verdict'],
+                'mission_time': r['mission_time'], 'wall_s': r['wall_s'], 'analysis_error': r['analysis_error'],
+                'workdir': folder, 'files': files, 'timeout': False}
     finally:
         shutil.rmtree(work, ignore_errors=True)
 

@@ -251,6 +251,10 @@ def _point_tasks(sweep, name, point, key, base):
         tokens.append('%s:=%s' % (k, v))
     if point['set']:
         tokens.append('set:=' + ','.join('%s=%s' % (k, _text(v)) for k, v in point['set'].items()))
+    # The seed that draws its figures without ``figures: true``: the lowest of the sweep file's
+    # range, whatever seeds:= this run has, so a seed's metrics.json (its ``figures`` entry) is
+    # the same on every engine, in any order and on a resume of a part of the range.
+    figure_seed = parse_seeds(point.get('seeds', sweep.doc.get('seeds', '0-19')), key + '.seeds')[0]
     info = {'tests': tests, 'seeds': seeds, 'metrics': metrics, 'args': {}}
     for test in tests:
         try:
@@ -268,7 +272,7 @@ def _point_tasks(sweep, name, point, key, base):
         for seed in seeds:
             task = {'point': name, 'test': test, 'seed': seed, 'folder': os.path.join(folder, 'seed%d' % seed),
                     'args': dict(args, seed=str(seed)), 'files': files, 'keep_bags': s['keep_bags'],
-                    'figures': s['figures'] or seed == seeds[0], 'sweep': sweep.text}
+                    'figures': s['figures'] or seed == figure_seed, 'sweep': sweep.text}
             sweep.tasks.append(task)
     return info
 

@@ -62,6 +62,14 @@ def test_tasks_carry_their_files_and_overrides(tmp_path):
     assert set(a['files']) == {'mission', 'faults'}
 
 
+def test_the_figures_seed_is_the_lowest_of_the_files_range_whatever_seeds_this_run_has(tmp_path):
+    text = BASE + 'points: {a: {}, b: {seeds: 4-6}}\n'
+    for opts, drawn in (({}, {('a', 0), ('b', 4)}), ({'seeds': '1'}, set()), ({'seeds': '0-5'}, {('a', 0), ('b', 4)}),
+                        ({'figures': 'true', 'seeds': '1'}, {('a', 1), ('b', 1)})):
+        s = load(tmp_path, text, **opts)
+        assert {(t['point'], t['seed']) for t in s.tasks if t['figures']} == drawn, opts
+
+
 @pytest.mark.parametrize('name, tasks', [('reproduce', 80), ('sensitivity', 130), ('faults', 400), ('improved', 800),
                                          ('fidelity', 260)])
 def test_the_shipped_sweep_files_load(tmp_path, name, tasks):
