@@ -158,13 +158,18 @@ class Bus(object):
     and at each reuse, the message must still serialise to the bytes it came from, else
     MutatedMessage names the node (for tests: a node must not modify what it received)."""
 
-    RECEIVED_CACHE = 4096    # messages kept for reuse (cleared when full: memory stays bounded)
+    # Messages kept for reuse, cleared when either bound is reached: a relay follows its original
+    # within the channel's latency, and a 100-AUV swarm's lists (IdStampArray of 101 stamps)
+    # would hold a lot of memory in thousands of messages.
+    RECEIVED_CACHE = 4096
+    RECEIVED_CACHE_BYTES = 256 * 1024     # of serialised messages (the objects are ~10x more)
 
     def __init__(self, scheduler, recorder=None, check_received=False):
         self.scheduler = scheduler
         self.recorder = recorder
         self.check_received = check_received
         self.received = {}       # (class, bytes) -> the deserialised message
+        self.received_bytes = 0
         self.topics = {}
         self.services = {}       # resolved name -> (ctx, srv_class, handler)
         self.current = None      # the context whose code runs now (named when it raises)
@@ -196,9 +201,11 @@ class Bus(object):
             if msg is None:
                 msg = self.received.get((cls, data))
                 if msg is None:
-                    if len(self.received) >= self.RECEIVED_CACHE:
+                    if len(self.received) >= self.RECEIVED_CACHE or self.received_bytes >= self.RECEIVED_CACHE_BYTES:
                         self.received.clear()
+                        self.received_bytes = 0
                     msg = self.received[(cls, data)] = cls().deserialize(data)
+                    self.received_bytes += len(data)
                 elif self.check_received:
                     self.check_unchanged(msg, data, topic, None)
             self.current = ctx
