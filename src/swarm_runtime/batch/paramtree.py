@@ -39,9 +39,19 @@ def convert_value(text):
     return text
 
 
+_SAFE_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)   # libyaml's: the same documents, ~10x faster
+_loaded = {}   # path -> ((mtime, size), parsed): an agent's nodes load the same files, N agents N times
+
+
 def load_yaml(path):
-    with open(path) as f:
-        return yaml.safe_load(f) or {}
+    """The yaml file as yaml.safe_load reads it ({} if empty); a fresh copy on each call."""
+    st = os.stat(path)
+    key = (st.st_mtime_ns, st.st_size)
+    hit = _loaded.get(path)
+    if hit is None or hit[0] != key:
+        with open(path) as f:
+            hit = _loaded[path] = (key, yaml.load(f, Loader=_SAFE_LOADER) or {})
+    return copy.deepcopy(hit[1])
 
 
 class ParamTree(object):
