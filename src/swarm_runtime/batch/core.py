@@ -15,8 +15,9 @@ What is exact here and only approximate in the rospy runtime:
   nodes built after it, as a latched or connected-later topic does in ROS. Messages travel
   serialised: each subscriber gets the message as the wire would give it (float32 fields
   rounded, ``header.seq`` set per publisher from 1, as rospy does), deserialised once per
-  publish and shared, also with later publishes of the same bytes (a callback must not modify a
-  message it received; ``Bus(check_received=True)`` fails a run that does).
+  publish and shared (with ``Bus.RECEIVED_CACHE``, also with later publishes of the same bytes;
+  a callback must not modify a message it received: ``Bus(check_received=True)`` fails a run
+  that does).
 * A service call is a direct call of the server's handler (request and response are sent
   through their serialisation too); no server means ServiceUnavailable at once.
 * ``shutdown(code)`` of any node ends the run after the current event; then every node's
@@ -153,15 +154,15 @@ class Bus(object):
     """Topics, services and the recorder of one run.
 
     Received messages are shared: one deserialised message per publish for all its subscribers,
-    and one for every publish of the same type and bytes while it is in ``received`` (a relay
-    sends on the bytes it got; most repeats are relays). ``check_received``: after each callback
+    and with ``RECEIVED_CACHE`` > 0 one for every publish of the same type and bytes while it is
+    in ``received`` (a relay sends on the bytes it got). ``check_received``: after each callback
     and at each reuse, the message must still serialise to the bytes it came from, else
     MutatedMessage names the node (for tests: a node must not modify what it received)."""
 
-    # Messages kept for reuse, cleared when either bound is reached: a relay follows its original
-    # within the channel's latency, and a 100-AUV swarm's lists (IdStampArray of 101 stamps)
-    # would hold a lot of memory in thousands of messages.
-    RECEIVED_CACHE = 4096
+    # Messages kept for reuse (0: none), cleared when either bound is reached. Off: it saved ~4 %
+    # CPU on Test 2 with 3 AUVs but cost 15-20 % with 100 (the kept messages outlive the young
+    # GC generations, and the channel's queues make the old one large).
+    RECEIVED_CACHE = 0
     RECEIVED_CACHE_BYTES = 256 * 1024     # of serialised messages (the objects are ~10x more)
 
     def __init__(self, scheduler, recorder=None, check_received=False):
@@ -198,7 +199,7 @@ class Bus(object):
                     ctx.logerr('%s: %s is published as %s, subscribed as %s: not delivered',
                                ctx.full_name, topic.name, cls._type, sub_class._type)
                 continue
-            if msg is None:
+            if msg is None and self.RECEIVED_CACHE:
                 msg = self.received.get((cls, data))
                 if msg is None:
                     if len(self.received) >= self.RECEIVED_CACHE or self.received_bytes >= self.RECEIVED_CACHE_BYTES:
@@ -208,6 +209,8 @@ class Bus(object):
                     self.received_bytes += len(data)
                 elif self.check_received:
                     self.check_unchanged(msg, data, topic, None)
+            elif msg is None:
+                msg = cls().deserialize(data)
             self.current = ctx
             if raw:
                 callback(msg, len(data))

@@ -85,7 +85,9 @@ def test_events_of_the_current_instant_run_after_those_already_scheduled_for_it(
     assert seen[-1] == 'later' and s.now == 2.0
 
 
-def test_equal_messages_are_deserialised_once_and_shared():
+def test_equal_messages_are_deserialised_once_and_shared_with_the_cache(monkeypatch):
+    from swarm_runtime.batch.core import Bus
+    monkeypatch.setattr(Bus, 'RECEIVED_CACHE', 64)
     heard = []
 
     class Pub(object):
@@ -125,7 +127,9 @@ def _mutating_listener(when):
     return {'talker': Talker, 'listener': Listener}
 
 
-def test_a_node_that_modifies_a_received_message_fails_the_checked_run(capsys):
+def test_a_node_that_modifies_a_received_message_fails_the_checked_run(capsys, monkeypatch):
+    from swarm_runtime.batch.core import Bus
+    monkeypatch.setattr(Bus, 'RECEIVED_CACHE', 64)   # a kept message is found when received again
     for when, who in (('in the callback', '/robot1/listener'), ('later', 'a node')):
         r = BatchRun(dict(ARGS, duration='5'), nodes=[('robot1', 'talker'), ('robot1', 'listener')],
                      classes=_mutating_listener(when), screen=open('/dev/null', 'w'), check_received=True)
