@@ -31,3 +31,7 @@ points:
   # a smaller battery: 0.5 % (5 Wh)
   energy_model_5wh: {mode: config/options/energy_model.yaml, set: {/vehicle_simulator/start_charge: 0.5}}
   energy_aware_5wh: {mode: config/options/energy.yaml, set: {/vehicle_simulator/start_charge: 0.5}}
+  aware_err_low_5wh: {mode: config/options/energy.yaml, set: {/vehicle_simulator/start_charge: 0.5,
+                                                             /*/bidding/energy_estimate_error: 0.8}}
+  aware_err_high_5wh: {mode: config/options/energy.yaml, set: {/vehicle_simulator/start_charge: 0.5,
+                                                              /*/bidding/energy_estimate_error: 1.2}}

@@ -14,7 +14,9 @@ Parameters (config/simulator.yaml): ~max_speed (m/s), ~rate (Hz sim, odometry),
   nodes do not know it is lost)
 Energy model (config/energy.yaml ~energy_model, off = the thesis's percentage drain; swarm_main.world.energy):
   each robot's battery drains by P(v) = k v^3 + hotel and by the bytes it offers on the channel
-  (subscribes /channel/stats, adaptive_autonomy/ChannelStats); /<robot>/battery is its percent of
+  (subscribes /channel/stats, adaptive_autonomy/ChannelStats), on the modem channel
+  (/globalsync/model modem) by every frame it transmits, full or not (subscribes
+  /channel/modem_stats, adaptive_autonomy/ModemStats: frames x frame size); /<robot>/battery is its percent of
   ~capacity_wh. A robot whose charge reaches 0 stops for good; it is stranded if farther than
   ~home_radius from /base_position. Also publishes /<robot>/energy (std_msgs/Float32, Wh left),
   /scenario/energy (std_msgs/String, YAML: per robot Wh used, left, charged, bytes sent, depletion;
@@ -31,7 +33,7 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, Float32, Int32, String
 
-from adaptive_autonomy.msg import ChannelStats
+from adaptive_autonomy.msg import ChannelStats, ModemStats
 
 from swarm_runtime.roster import check_known
 from swarm_main.world import fault_file
@@ -106,7 +108,10 @@ class VehicleSimulator(object):
         self.energy_pubs = {r: ctx.publisher('/%s/energy' % r, Float32, queue_size=1) for r in robots}
         self.summary_pub = ctx.publisher('/scenario/energy', String, queue_size=5)
         self.depleted_pub = ctx.publisher('/scenario/depleted', String, queue_size=1, latch=True)
-        ctx.subscribe('/channel/stats', ChannelStats, self.on_stats, queue_size=10, required=False)
+        if ctx.raw_param('/globalsync/model', 'linear') == 'modem':
+            ctx.subscribe('/channel/modem_stats', ModemStats, self.on_modem_stats, queue_size=10, required=False)
+        else:
+            ctx.subscribe('/channel/stats', ChannelStats, self.on_stats, queue_size=10, required=False)
         for r in robots:
             ctx.subscribe('/%s/home' % r, Bool, functools.partial(self.on_home, r), queue_size=1, required=False)
         ctx.timer(1.0 / fleet.rate, self.on_energy)
@@ -114,6 +119,11 @@ class VehicleSimulator(object):
 
     def on_stats(self, msg):
         self.fleet.sent((ln.src, ln.dst, ln.topic, ln.offered_bytes) for ln in msg.links)
+
+    def on_modem_stats(self, msg):
+        # a modem spends its transmit energy on every frame it sends, however full: the packets'
+        # capacity (frames x frame size), counted on each link from the sender
+        self.fleet.sent((ln.src, ln.dst, 'frames', ln.bytes_capacity) for ln in msg.links)
 
     def on_home(self, robot, msg):
         (self.fleet.homing.add if msg.data else self.fleet.homing.discard)(robot)

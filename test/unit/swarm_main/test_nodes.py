@@ -215,3 +215,17 @@ def test_the_scenario_description_records_auv_speed_only_when_given():
     assert 'auv_speed' not in plain       # a run at the config files' speed: /scenario as before
     given = yaml.safe_load(scenario_description(getter({'/scenario/auv_speed': 1.5}), ['robot1']))
     assert given['auv_speed'] == 1.5 and dict(given, auv_speed=None) == dict(plain, auv_speed=None)
+
+
+def test_vehicle_simulator_charges_modem_frames_not_offered_bytes_on_the_modem_channel():
+    from adaptive_autonomy.msg import ModemLinkStats, ModemStats
+    ctx, node = make('vehicle_simulator', private={'energy_model': True}, params={'/globalsync/model': 'modem'},
+                     robots=1)
+    assert '/channel/modem_stats' in ctx.subscriptions and '/channel/stats' not in ctx.subscriptions
+    # one packet of robot1 (rate 1: 3 x 64 B, 40 B of it used) seen on its link to BASE
+    ctx.deliver('/channel/modem_stats', ModemStats(links=[ModemLinkStats(src='robot1', dst='BASE', packets=1, frames=1,
+                                                                         bytes_used=40, bytes_capacity=192)]))
+    ctx.advance(1.0)
+    assert node.fleet.charged_bytes['robot1'] == 192
+    linear, _ = make('vehicle_simulator', private={'energy_model': True}, robots=1)
+    assert '/channel/stats' in linear.subscriptions and '/channel/modem_stats' not in linear.subscriptions
