@@ -16,7 +16,9 @@ ROWS = [('faithful', 'faithful (thesis drain)'), ('improved', 'improved'),
         ('aware_err_low', 'energy-aware, error x0.8 (-20 %)'), ('aware_err_high', 'energy-aware, error x1.2 (+20 %)'),
         ('aware_err_half', 'energy-aware, error x0.5 (-50 %)'), ('aware_no_reserve', 'energy-aware, exact, reserve 0'),
         ('aware_err_low_no_reserve', 'energy-aware, error x0.8, reserve 0'),
-        ('energy_model_5wh', '5 Wh: improved + energy model'), ('energy_aware_5wh', '5 Wh: energy-aware, exact model')]
+        ('energy_model_5wh', '5 Wh: improved + energy model'), ('energy_aware_5wh', '5 Wh: energy-aware, exact model'),
+        ('aware_err_low_5wh', '5 Wh: energy-aware, error x0.8 (-20 %)'),
+        ('aware_err_high_5wh', '5 Wh: energy-aware, error x1.2 (+20 %)')]
 HEADER = ('| configuration | seeds | verified | mission time, median [95 % CI] (s) | robots stranded: mean [95 % CI], '
           'seeds with any | energy per task, median (Wh) | tasks re-auctioned because of energy, median [min, max] |\n'
           '|---|---|---|---|---|---|---|')
