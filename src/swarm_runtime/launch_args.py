@@ -107,11 +107,13 @@ def _number(kind, low, low_open, what):
 
 
 def channel_names(package_dir=PACKAGE_DIR):
+    """The channel files of config/channels/: the thesis's tests (test1-test4) first, then the others."""
     folder = os.path.join(package_dir, 'config', 'channels')
     try:
-        return sorted(f[:-5] for f in os.listdir(folder) if f.endswith('.yaml'))
+        names = [f[:-5] for f in os.listdir(folder) if f.endswith('.yaml')]
     except OSError:
         return []
+    return sorted(names, key=lambda n: (not n.startswith('test'), n))
 
 
 def _channel(text, pkg):

@@ -42,7 +42,7 @@ def assert_refused(proc, wall, typed, *expected):
     ('speed:=0', ['out of range', 'valid: a number > 0']),
     ('step:=0', ['out of range', 'valid: a number > 0']),
     # an unknown channel name
-    ('channel:=test9', ['valid: micromodem, test1, test2, test3, test4, or the path of a channel yaml']),
+    ('channel:=test9', ['valid: test1, test2, test3, test4, micromodem, or the path of a channel yaml']),
     # a replaced argument
     ('tick_hz:=20', ['replaced by step:=']),
     # not name:=value

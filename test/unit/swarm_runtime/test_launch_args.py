@@ -88,8 +88,8 @@ def test_replaced_tick_hz_names_step(spec):
     ('duration:=-1', 'duration:=-1: out of range; valid: a number >= 0'),
     ('time_limit:=nan', 'time_limit:=nan: not a finite number'),
     ('channel:=test9', 'channel:=test9: no such channel (no config/channels/test9.yaml); '
-                       'valid: micromodem, test1, test2, test3, test4, or the path of a channel yaml'),
-    ('channel:=/nonexistent/x.yaml', 'channel:=/nonexistent/x.yaml: file does not exist; valid: micromodem, test1'),
+                       'valid: test1, test2, test3, test4, micromodem, or the path of a channel yaml'),
+    ('channel:=/nonexistent/x.yaml', 'channel:=/nonexistent/x.yaml: file does not exist; valid: test1, test2'),
     ('mission:=/nonexistent/m.yaml', 'mission:=/nonexistent/m.yaml: file not found'),
     ('mission:=', 'mission:=: empty'),
     ('bag:=/nonexistent/dir/x.bag', 'bag:=/nonexistent/dir/x.bag: directory /nonexistent/dir does not exist'),
