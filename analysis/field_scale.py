@@ -15,7 +15,6 @@ point's mode). ``figure(rows, path)`` plots mission time / central plan against 
 ``points``: {point: {'tests': [...], 'seeds': [...], 'args': {test: scenario arguments}}}, as the
 sweep's spec gives them. No ROS.
 """
-import json
 import math
 import os
 
@@ -62,17 +61,6 @@ def _mode_label(mode):
     return os.path.splitext(os.path.basename(mode))[0].replace('field_timing_improved', 'improved + field timing')
 
 
-def _seeds(folder, seeds):
-    out = []
-    for s in seeds:
-        try:
-            with open(os.path.join(folder, 'seed%d' % s, 'metrics.json')) as f:
-                out.append(json.load(f))
-        except (OSError, ValueError):
-            pass
-    return out
-
-
 def _channel_use(m):
     modem = m.get('modem')
     if modem:
@@ -96,7 +84,8 @@ def rows(out, points, layout='{point}/{test}'):
                 made = plan_mod.central_plan(wps, plan_mod.start_positions(agents), 1.0)
                 plans[key] = (made['makespan'], spacing(wps))
             longest, gap = plans[key]
-            metrics = _seeds(os.path.join(out, layout.format(point=point, test=test)), info['seeds'])
+            metrics = improved_table.seed_metrics(os.path.join(out, layout.format(point=point, test=test)),
+                                                   only=set(info['seeds']))
             r = improved_table.row(metrics)
             idle = [multiseed.values(m, m.get('seed_metrics')).get('idle_share') for m in metrics]
             use = [_channel_use(m) for m in metrics]

@@ -26,14 +26,19 @@ CONFIGS = ('faithful', 'arbitration', 'trust', 'battery', 'release', 'seed', 'au
            'faithful_recovery', 'improved_recovery', 'lowbatt_faithful', 'lowbatt_battery')
 
 
-def _seed_metrics(folder, only=None):
+def seed_metrics(folder, only=None):
+    """The metrics.json dicts of folder/seed<N>/, in seed order (a seed without a readable one is
+    left out); ``only``: the seed numbers to read."""
     out = []
     for path in sorted(glob.glob(os.path.join(folder, 'seed*', 'metrics.json')),
                        key=lambda p: int(re.findall(r'seed(\d+)', p)[-1])):
         if only is not None and int(re.findall(r'seed(\d+)', path)[-1]) not in only:
             continue
-        with open(path) as f:
-            out.append(json.load(f))
+        try:
+            with open(path) as f:
+                out.append(json.load(f))
+        except (OSError, ValueError):
+            pass
     return out
 
 
@@ -82,7 +87,7 @@ def table(root, only=None):
         if not os.path.isdir(folder) or (only is not None and config not in only):
             continue
         for test in sorted(os.listdir(folder)):
-            metrics = _seed_metrics(os.path.join(folder, test), (only or {}).get(config))
+            metrics = seed_metrics(os.path.join(folder, test), (only or {}).get(config))
             if metrics:
                 out.setdefault(config, {})[test] = row(metrics)
     return out

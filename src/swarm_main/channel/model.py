@@ -123,6 +123,13 @@ class TopicStats(object):
         name = 'dropped_' + cause
         setattr(self, name, getattr(self, name) + 1)
 
+    def deliver(self, nbytes, latency):
+        """Count one delivered message of ``nbytes`` that took ``latency`` sim s."""
+        self.delivered_msgs += 1
+        self.delivered_bytes += nbytes
+        self.latency_sum += latency
+        self.latency_max = max(self.latency_max, latency)
+
     @property
     def mean_latency(self):
         return self.latency_sum / self.delivered_msgs if self.delivered_msgs else 0.0
@@ -416,11 +423,7 @@ class Channel(object):
             if cause:
                 s.drop(d.nbytes, cause)
                 continue
-            s.delivered_msgs += 1
-            s.delivered_bytes += d.nbytes
-            latency = d.arrival - d.sent
-            s.latency_sum += latency
-            s.latency_max = max(s.latency_max, latency)
+            s.deliver(d.nbytes, d.arrival - d.sent)
             out.append(d)
         return out
 

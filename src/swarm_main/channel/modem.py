@@ -676,11 +676,7 @@ class ModemChannel(object):
             if c:
                 s.drop(rec.nbytes, c)
                 continue
-            s.delivered_msgs += 1
-            s.delivered_bytes += rec.nbytes
-            latency = d.arrival - d.sent
-            s.latency_sum += latency
-            s.latency_max = max(s.latency_max, latency)
+            s.deliver(rec.nbytes, d.arrival - d.sent)
             out.append(d)
         return out
 

@@ -17,24 +17,14 @@ from analysis import improved_table, multiseed, stats
 from analysis.report import fmt, md_table
 
 
-def _seed_metrics(folder, seeds):
-    out = []
-    for s in seeds:
-        try:
-            with open(os.path.join(folder, 'seed%d' % s, 'metrics.json')) as f:
-                out.append(json.load(f))
-        except (OSError, ValueError):
-            pass
-    return out
-
-
 def sweep_summary(sweep):
     """{point: {test: row}} of the sweep's own seeds, written to OUT/summary.md and summary.json."""
     s = sweep.settings
     data = {}
     for point, info in sweep.points.items():
         for test in info['tests']:
-            metrics = _seed_metrics(os.path.join(s['out'], s['layout'].format(point=point, test=test)), info['seeds'])
+            metrics = improved_table.seed_metrics(os.path.join(s['out'], s['layout'].format(point=point, test=test)),
+                                                   only=set(info['seeds']))
             row = improved_table.row(metrics)
             row.pop('ratio', None)
             extra = {}
