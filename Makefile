@@ -156,11 +156,14 @@ faults: setup
 	  || echo "faults: sweep status $$?"; cat results/faults/faults.md
 
 ## The wire-format tables: packet sizes of both codecs (also into summary.md), Test 2 ros vs
-## compact+auth, rounding, intruder and selfish agents over WIRE_SEEDS seeds (default 10), batch
-## runtime, one run at a time -> results/wire/tables.md, packets.json (bags kept: a re-run reuses them).
-WIRE_SEEDS ?= 10
+## compact+auth, rounding, intruder and selfish agents (sweep config/sweeps/wire.yaml, seeds 0-9;
+## WIRE_SEEDS=N runs seeds 0..N-1 of every point, JOBS workers) -> results/wire/tables.md and
+## packets.json (bags kept: the tables read them; a rerun skips the seeds done).
+WIRE_SEEDS ?=
 wire: setup
-	@source build/setup.bash && /usr/bin/python3 bench/bench_wire.py --out results/wire --seeds 0-$$(($(WIRE_SEEDS) - 1))
+	@source build/setup.bash && rosrun adaptive_autonomy sweep config/sweeps/wire.yaml out:=results/wire \
+	  $(if $(WIRE_SEEDS),seeds:=0-$$(($(WIRE_SEEDS) - 1))) $(SWEEP_ENGINE) \
+	  || echo "wire: sweep status $$?"; cat results/wire/tables.md
 
 ## Every unit, integration and rostest test; non-zero if any fails. Each tier's time is printed.
 test: setup

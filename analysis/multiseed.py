@@ -391,7 +391,7 @@ def _packet_table(desc, tests):
 
 
 # Wire format: the packet sizes of both codecs, with and without authentication, as `make wire`
-# (bench/bench_wire.py --out results/wire) measured them on Test 2.
+# (config/sweeps/wire.yaml, out:=results/wire) measured them on Test 2.
 WIRE_PACKETS = os.path.join('wire', 'packets.json')
 _WIRE_TOPICS = (('state', 'State'), ('statestamp', 'Statestamp'), ('TrustTable', 'Trust'), ('bid', 'Bidd'),
                 ('taskstatus', 'Taskstatus'), ('task', 'Task'))
@@ -408,7 +408,7 @@ def wire_packet_table(results):
             doc = json.load(f)
         sizes = doc['mean_bytes']
     except (OSError, ValueError, KeyError, TypeError):
-        return head + '_No %s: `make wire` measures both codecs (bench/bench_wire.py)._\n' % WIRE_PACKETS
+        return head + '_No %s: `make wire` measures both codecs (config/sweeps/wire.yaml)._\n' % WIRE_PACKETS
     rows = []
     for topic, typ in _WIRE_TOPICS:
         got = sizes.get(topic) or {}

@@ -66,7 +66,7 @@ When rounding can change a decision:
 * A winning bid can change only if the two best bids differ by less than 2**-10 relative
   (float16 rounds each by at most 2**-11); equal rounded bids fall to the auction's tie-break
   (lower bidder name).
-bench/bench_wire.py measures both over seeds on the exact (ros) bags of Test 2, seeds 0-2:
+`make wire` (config/sweeps/wire.yaml) measures both over seeds on the exact (ros) bags of Test 2, seeds 0-2:
 0 of 38 contested (task, round) winners and 0 of 17 conflict outcomes change; the order of two
 agents' centralised PageRanks changes in 433 of 3369 snapshots, all but one between agents
 closer than the bound 0.0067; the one beyond it comes from the only trust value above 1 of 6198

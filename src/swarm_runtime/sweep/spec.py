@@ -24,7 +24,7 @@ TOP_KEYS = ('description', 'tests', 'seeds', 'layout', 'figures', 'keep_bags', '
 POINT_KEYS = ('set', 'tests', 'seeds', 'metrics')
 FILE_ARGS = ('mission', 'faults', 'mode')     # arguments whose value may be a file that travels
 SUMMARIES = ('sweep', 'claims')
-TABLES = ('sensitivity', 'faults', 'improved', 'fidelity', 'field_scale', 'recovery', 'security')
+TABLES = ('sensitivity', 'faults', 'improved', 'fidelity', 'field_scale', 'recovery', 'security', 'wire')
 OPTIONS = ('out', 'engine', 'jobs', 'scheduler', 'tests', 'seeds', 'points', 'fresh', 'keep_bags', 'figures',
            'wall_limit')
 ENGINES = ('local', 'dask')

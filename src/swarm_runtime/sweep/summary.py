@@ -140,5 +140,9 @@ def tables(sweep):
             from analysis import security_table
             path = os.path.normpath(os.path.join(s['out'], table.get('out', 'security.md')))
             security_table.write(s['out'], sweep.points, path, layout=s['layout'], tests=s['tests'])
+        elif kind == 'wire':
+            from analysis import wire_table
+            path = os.path.normpath(os.path.join(s['out'], table.get('out', 'tables.md')))
+            wire_table.write(s['out'], sweep.points, path, layout=s['layout'])
         written.append((kind, path))
     return written

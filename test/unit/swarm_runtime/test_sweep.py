@@ -78,7 +78,7 @@ def test_the_figures_seed_is_the_lowest_of_the_files_range_whatever_seeds_this_r
 
 
 @pytest.mark.parametrize('name, tasks', [('reproduce', 80), ('sensitivity', 130), ('faults', 400), ('improved', 800),
-                                         ('fidelity', 260)])
+                                         ('fidelity', 260), ('wire', 202)])
 def test_the_shipped_sweep_files_load(tmp_path, name, tasks):
     s = spec.load(os.path.join(REPO, 'config', 'sweeps', name + '.yaml'), {'out': str(tmp_path)})
     assert len(s.tasks) == tasks

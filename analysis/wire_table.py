@@ -1,88 +1,63 @@
-#!/usr/bin/env python3
-"""The wire-format measurements: wire format, authentication, intruder, selfish agents (no asserts).
+"""The wire-format tables (config/sweeps/wire.yaml, `make wire`, docs/wire.md): packet sizes,
+ros vs compact + auth, rounding, the intruder, selfish agents.
 
-    python3 bench/bench_wire.py [--out DIR] [--seeds 0-9] [--only packets,test2,rounding,intruder,selfish]
-                                [--no-run]
-    make wire                    (the same with --out results/wire --seeds 0-9)
-
-Runs the batch runner on Test 2 (one process per run, niced, one at a time; a run whose bag
-exists in --out is not run again), seed by seed so that an interrupted sweep has as many seeds
-of every row as it got to, then prints markdown tables (also written to DIR/tables.md; the packet
-sizes to DIR/packets.json, which analysis/multiseed.py puts into summary.md):
+``write(root, points, out_md, layout)`` reads the bags the sweep keeps
+(ROOT/<layout>/seed<N>/run.bag, Test 2; each read is cached next to its bag as
+run.bag.read.pickle) and writes the markdown tables, and ROOT/packets.json (the packet sizes,
+which analysis/multiseed.py puts into summary.md):
   packets   mean bytes per frame as delivered (/channel/stats) per topic for codec ros/compact
-            x auth false/true (first seed, default mission), next to the thesis's sizes and goals
+            x auth false/true (the first seed), next to the thesis's sizes and goals
   test2     drop rate, mean latency, mission time, verified share over seeds: ros/false vs
             compact/true
   rounding  from the exact (ros) bags: how often float16 bids change a round's winner, uint16
             authority changes a conflict's outcome, 8-bit trust changes a PageRank order
   intruder  config/faults/intruder.yaml with auth off and on (compact codec)
-  selfish   each strategy of swarm_main.world.adversary for robot2, and each bound (task_allocation.bounds,
-            receiver authority), against the same seed without the selfish agent
---no-run prints the tables from the bags that exist. Every cell with seeds is mean +- sd over
-the seeds (n given).
+  selfish   each strategy of swarm_main.world.adversary for robot2, and each bound
+            (task_allocation.bounds, receiver authority), against the same seed without the
+            selfish agent
+Every cell with seeds is mean +- sd over the seeds (n given). A seed without a bag (not run, or
+failed) is left out of its row. ``python3 -m analysis.wire_table ROOT`` prints the tables of a
+sweep's folder.
 """
-import argparse
 import contextlib
 import io
 import json
 import math
 import os
 import pickle
-import shutil
-import subprocess
 import sys
-import tempfile
 import types
 
-import rosbag
-import rospy
 import yaml
 
 from swarm_main.channel.codec import AUTH_SCALE, TRUST_SCALE
-from swarm_runtime.launch_args import package_dir
-
-PKG = package_dir()
 
 THESIS = {'state': 83, 'statestamp': 88, 'TrustTable': 30, 'bid': 33, 'taskstatus': 41, 'task': None}
 GOAL = {'state': 40, 'statestamp': 44, 'TrustTable': 15, 'bid': 16, 'taskstatus': 20, 'task': None}
 TOPICS = ('state', 'statestamp', 'TrustTable', 'bid', 'taskstatus', 'task')
-# "Verified" means verified within 600 sim s (every mission time measured is below it): the
-# monitor ends an unverified run there (status 1).
-T2 = ['channel:=test2', 'duration:=0', 'time_limit:=600']
-
-MODE = {'plan': False, 'run': True}
-JOBS = []   # (priority, seed, order, name, args) of the runs the tables need and that have no bag yet
-
-
-def run(out, name, args, seed=0, prio=1):
-    """The run's results (read from its bag), or None; in the planning pass, note it as a job
-    (run in order of priority, then seed)."""
-    bag = os.path.join(out, name, 'run.bag')
-    if MODE['plan']:
-        if not os.path.exists(bag) and all(j[3] != name for j in JOBS):
-            JOBS.append((prio, seed, len(JOBS), name, args))
-        return None
-    if not os.path.exists(bag):
-        return None
-    try:
-        r = read(bag)
-    except Exception:   # a bag cut short: no result
-        return None
-    return r if r['stats'] is not None else None
+TEST = 'test2'
+# (codec, auth) -> the sweep point of that wire
+WIRE_POINTS = {('ros', 'false'): 'wire/ros', ('ros', 'true'): 'wire/ros_auth',
+               ('compact', 'false'): 'wire/compact', ('compact', 'true'): 'wire/compact_auth'}
+INTRUDER_POINTS = {'false': 'intruder/auth_off', 'true': 'intruder/auth_on'}
+MAIN_POINT = 'wire/compact_auth'    # its seeds are the tables' seeds
 
 
-def execute(out):
-    """Run the planned jobs, seed by seed (every row's seed 0 first, then seed 1, ...)."""
-    for _, _, _, name, args in sorted(JOBS):
-        d = os.path.join(out, name)
-        os.makedirs(d, exist_ok=True)
-        cmd = ['nice', '-n', '15', sys.executable, '-m', 'swarm_runtime.batch', 'bag:=' + os.path.join(d, 'run.bag')] + args
-        with open(os.path.join(d, 'run.log'), 'w') as log:
-            status = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, cwd=PKG)
-        print('bench_wire: %s status %d' % (name, status), file=sys.stderr)
-        sys.stderr.flush()
-        if status not in (0, 1):   # 1 = mission not verified; anything else: no result, run again next time
-            shutil.rmtree(d, ignore_errors=True)
+class Runs(object):
+    """The read results of the sweep's runs: ``get(point, seed)`` -> dict or None."""
+
+    def __init__(self, root, layout='{point}/{test}'):
+        self.root, self.layout = root, layout
+
+    def get(self, point, seed):
+        bag = os.path.join(self.root, self.layout.format(point=point, test=TEST), 'seed%d' % seed, 'run.bag')
+        if not os.path.isfile(bag):
+            return None
+        try:
+            r = read(bag)
+        except Exception:   # a bag cut short: no result
+            return None
+        return r if r['stats'] is not None else None
 
 
 def read(path):
@@ -92,6 +67,8 @@ def read(path):
     if os.path.exists(cache) and os.path.getmtime(cache) >= os.path.getmtime(path):
         with open(cache, 'rb') as f:
             return pickle.load(f)
+    import rosbag
+    import rospy
     with rosbag.Bag(path) as bag:
         end = bag.get_end_time()
         r['end'] = end
@@ -213,14 +190,13 @@ def ms(xs, f='%.1f'):
 
 # -- tables ----------------------------------------------------------------------------------------
 
-def wire_run(out, codec, auth, s, extra=(), prio=0):
-    return run(out, 'test2_%s_%s_%d' % (codec, auth, s), T2 + ['seed:=%d' % s, 'codec:=' + codec, 'auth:=' + auth]
-               + list(extra), s, prio)
+def wire_run(runs, codec, auth, s):
+    return runs.get(WIRE_POINTS[(codec, auth)], s)
 
 
-def packets(out, seeds):
+def packets(runs, seeds):
     configs = [('ros', 'false'), ('ros', 'true'), ('compact', 'false'), ('compact', 'true')]
-    res = {c: wire_run(out, c[0], c[1], seeds[0]) for c in configs}
+    res = {c: wire_run(runs, c[0], c[1], seeds[0]) for c in configs}
     print('\n### Packet sizes (B per frame as delivered, Test 2 seed %d, default mission)\n' % seeds[0])
     print('| topic | thesis | ros | ros+auth | compact | compact+auth | goal |')
     print('|---|---|---|---|---|---|---|')
@@ -233,19 +209,19 @@ def packets(out, seeds):
             table.setdefault(t, {})['%s%s' % (c[0], '+auth' if c[1] == 'true' else '')] = v
             cells.append(fmt(v))
         print('| %s | %s | %s | %s |' % (t, THESIS[t] or '-', ' | '.join(cells), ('<= %d' % GOAL[t]) if GOAL[t] else '-'))
-    if not MODE['plan'] and all(res.values()):
-        with open(os.path.join(out, 'packets.json'), 'w') as f:
+    if all(res.values()):
+        with open(os.path.join(runs.root, 'packets.json'), 'w') as f:
             json.dump({'seed': seeds[0], 'test': 'test2', 'mean_bytes': table, 'thesis': THESIS, 'goal': GOAL}, f,
                       indent=1, sort_keys=True)
     return res
 
 
-def test2(out, seeds):
+def test2(runs, seeds):
     print('\n### Test 2, ros vs compact+auth (default mission, 3 AUVs + BASE, batch)\n')
     print('| wire | seeds | drop rate | mean latency (s) | mission time (s) | verified | offered kB |')
     print('|---|---|---|---|---|---|---|')
     for codec, auth in (('ros', 'false'), ('compact', 'true')):
-        rs = [r for r in (wire_run(out, codec, auth, s) for s in seeds) if r is not None]
+        rs = [r for r in (wire_run(runs, codec, auth, s) for s in seeds) if r is not None]
         m = [summary(r) for r in rs]
         print('| %s auth %s | %d | %s | %s | %s | %d/%d | %s |' % (
             codec, auth, len(rs), ms([x['drop'] for x in m], '%.3f'), ms([x['latency'] for x in m], '%.2f'),
@@ -270,14 +246,14 @@ def centralised(tables, agents, d=0.85):
     return pr
 
 
-def rounding(out, seeds):
+def rounding(runs, seeds):
     print('\n### How often rounding changes a decision (exact ros bags, Test 2, seeds %s)\n' % ','.join(map(str, seeds)))
     bid_rounds = bid_flips = bid_ties = 0
     conf = conf_flips = 0
     pr_snap = pr_flips = pr_far = sat = nvals = 0
     pr_err = 0.0
     for s in seeds:
-        r = run(out, 'test2_ros_false_%d' % s, T2 + ['seed:=%d' % s, 'codec:=ros', 'auth:=false'], s)
+        r = wire_run(runs, 'ros', 'false', s)
         if r is None:
             continue
         groups = {}
@@ -344,19 +320,17 @@ def forged_wins(r, authority=1.0):
     return sum(1 for c in r['conflicts'] if c.winner_authority == authority)
 
 
-def intruder(out, seeds):
+def intruder(runs, seeds):
     print('\n### Intruder (config/faults/intruder.yaml, Test 2, default mission, compact codec)\n')
     print('Frames counted per reception (a broadcast reaches up to 4 agents); mean +- sd over the seeds.\n')
     print('| auth | seeds | forged sent | forged accepted | replays sent | replays accepted | intruder frames dropped '
           'bad_tag / unknown_sender / replay | genuine frames dropped as replay | verified | mission time (s) | '
           'tasks BASE took as done before any robot | conflicts won with authority 1.0 |')
     print('|---|---|---|---|---|---|---|---|---|---|---|---|')
-    fault = os.path.join(PKG, 'config', 'faults', 'intruder.yaml')
     for auth in ('false', 'true'):
         rows = []
         for s in seeds:
-            r = run(out, 'intruder_%s_%d' % (auth, s), T2 + ['seed:=%d' % s, 'codec:=compact', 'auth:=' + auth,
-                                                             'faults:=' + fault], s, 0)
+            r = runs.get(INTRUDER_POINTS[auth], s)
             if r is None:
                 continue
             a = r['adversary'] or {}
@@ -379,55 +353,41 @@ def intruder(out, seeds):
 
 SELFISH = 'robot2'
 RIVALS = ('robot1', 'robot3')
-RECEIVER = os.path.join(PKG, 'config', 'options', 'receiver_authority.yaml')
-# variant -> (extra batch args of the run with and without the selfish agent, label)
+# variant -> label (the points base/<variant> and selfish/<strategy>/<variant> of the sweep file)
 VARIANTS = {
-    'faithful': ([], 'faithful'),
-    'recv': (['mode:=' + RECEIVER], 'faithful + receiver authority (authority node)'),
-    'trustcap': (['set:=/globalsync/trust_cap=0.5'], 'faithful + trust cap 0.5'),
-    'bidcap': (['set:=/globalsync/bid_cap=true'], 'faithful + bid cap'),
-    'improved': (['mode:=improved'], 'improved (bid first)'),
-    'improved_bidcap': (['mode:=improved', 'set:=/globalsync/bid_cap=true'], 'improved + bid cap'),
+    'faithful': 'faithful',
+    'recv': 'faithful + receiver authority (authority node)',
+    'trustcap': 'faithful + trust cap 0.5',
+    'bidcap': 'faithful + bid cap',
+    'improved': 'improved (bid first)',
+    'improved_bidcap': 'improved + bid cap',
 }
-# (thesis item, strategy, extra fault keys, variant, what bounds it), in priority order; the last
-# three run only after the others have all their seeds (LOW)
-LOW = 3
+# (thesis item, strategy, spare, variant, what bounds it): one row each
 ROWS = [
-    ('(d)', 'claim', {}, 'faithful', 'receiver authority (next row)'),
-    ('(d)', 'claim', {}, 'recv', 'the receiver computes the authority itself'),
-    ('(e)', 'inflate', {}, 'faithful', 'bid cap (next row)'),
-    ('(e)', 'inflate', {}, 'bidcap', 'receivers cap a bid at value / distance'),
-    ('(c)', 'reciprocity', {'colluder': 'robot3'}, 'faithful', 'trust cap (next row)'),
-    ('(c)', 'reciprocity', {'colluder': 'robot3'}, 'trustcap', 'no share above 0.5 of a table'),
-    ('(a)', 'preempt', {}, 'faithful', '-'),
-    ('(b)', 'withhold', {}, 'faithful', 'the other agents relay the same frames'),
-    ('(a)+(b) thesis', 'preempt', {'spare': True}, 'faithful', '-'),
-    ('(e)', 'inflate', {}, 'improved', 'bid cap (next row)'),
-    ('(e)', 'inflate', {}, 'improved_bidcap', 'receivers cap a bid at -(distance)'),
+    ('(d)', 'claim', False, 'faithful', 'receiver authority (next row)'),
+    ('(d)', 'claim', False, 'recv', 'the receiver computes the authority itself'),
+    ('(e)', 'inflate', False, 'faithful', 'bid cap (next row)'),
+    ('(e)', 'inflate', False, 'bidcap', 'receivers cap a bid at value / distance'),
+    ('(c)', 'reciprocity', False, 'faithful', 'trust cap (next row)'),
+    ('(c)', 'reciprocity', False, 'trustcap', 'no share above 0.5 of a table'),
+    ('(a)', 'preempt', False, 'faithful', '-'),
+    ('(b)', 'withhold', False, 'faithful', 'the other agents relay the same frames'),
+    ('(a)+(b) thesis', 'preempt', True, 'faithful', '-'),
+    ('(e)', 'inflate', False, 'improved', 'bid cap (next row)'),
+    ('(e)', 'inflate', False, 'improved_bidcap', 'receivers cap a bid at -(distance)'),
 ]
 
 
-def variant_args(out, variant):
-    return T2 + VARIANTS[variant][0]
+def selfish_point(strategy, spare, variant):
+    """The sweep point of a selfish robot2 (config/faults/selfish_<strategy>[_spare].yaml)."""
+    return 'selfish/%s%s/%s' % (strategy, '_spare' if spare else '', variant)
 
 
-def fault_file(out, strategy, extra):
-    name = 'selfish_%s%s.yaml' % (strategy, '_spare' if extra.get('spare') else '')
-    entries = [dict({'selfish': SELFISH, 'strategy': strategy, 'from': 0}, **extra)]
-    if strategy == 'reciprocity':
-        entries.append({'selfish': 'robot3', 'strategy': strategy, 'from': 0, 'colluder': SELFISH})
-    path = os.path.join(out, 'faults', name)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, 'w') as f:
-        yaml.safe_dump({'faults': entries}, f)
-    return path, name[:-5]
-
-
-def base_run(out, variant, s, prio=1):
-    common = ['seed:=%d' % s, 'codec:=compact', 'auth:=true']
+def base_run(runs, variant, s):
+    """The run of a variant without a selfish agent (the faithful one is compact + auth's)."""
     if variant == 'faithful':
-        return wire_run(out, 'compact', 'true', s)
-    return run(out, 'base_%s_%d' % (variant, s), variant_args(out, variant) + common, s, prio)
+        return wire_run(runs, 'compact', 'true', s)
+    return runs.get('base/' + variant, s)
 
 
 def selfish_metrics(r):
@@ -453,7 +413,7 @@ def victims_age(r):
     return sum(v[0] for v in acc) / n if n else None
 
 
-def selfish(out, seeds):
+def selfish(runs, seeds):
     print('\n### Selfish robot2 (Test 2, default mission, compact codec, auth on, batch)\n')
     print('Each cell: mean without -> mean with the selfish robot2 on the same seeds, and the mean +- sd of the '
           'per-seed change. PageRank is each robot\'s own MyPagerank averaged over the run; conflict records '
@@ -463,14 +423,11 @@ def selfish(out, seeds):
           'age of the others\' states (s) | conflicts won | conflicts lost | tasks by robot2 | mission time (s) | '
           'verified | frames altered / withheld | bound hits (honest) | what bounds it |')
     print('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
-    for k, (item, strategy, extra, variant, bound) in enumerate(ROWS):
-        prio = 2 if k >= len(ROWS) - LOW else 1
-        path, fname = fault_file(out, strategy, extra)
+    for item, strategy, spare, variant, bound in ROWS:
         pairs, alt, wh, hits, honest = [], [], [], [], []
         for s in seeds:
-            base = base_run(out, variant, s, prio)
-            sel = run(out, '%s_%s_%d' % (fname, variant, s), variant_args(out, variant)
-                      + ['seed:=%d' % s, 'codec:=compact', 'auth:=true', 'faults:=' + path], s, prio)
+            base = base_run(runs, variant, s)
+            sel = runs.get(selfish_point(strategy, spare, variant), s)
             if base is None or sel is None:
                 continue
             pairs.append((selfish_metrics(base), selfish_metrics(sel)))
@@ -486,7 +443,7 @@ def selfish(out, seeds):
             return '%s -> %s (%s)' % (fmt(mean(b), f), fmt(mean(w), f), ms(d, f))
         verified = '%d/%d' % (sum(1 for p in pairs if p[1]['time'] is not None), len(pairs))
         print('| %s | %s%s | %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s / %s | %s (%s) | %s |' % (
-            item, strategy, ' spare' if extra.get('spare') else '', VARIANTS[variant][1], len(pairs),
+            item, strategy, ' spare' if spare else '', VARIANTS[variant], len(pairs),
             cell('pr', '%.3f'), cell('rivals', '%.3f'), cell('share', '%.3f'), cell('age', '%.2f'),
             cell('won'), cell('lost'), cell('tasks'), cell('time'),
             verified, fmt(mean(alt), '%.0f'), fmt(mean(wh), '%.0f'), fmt(mean(hits), '%.0f'), fmt(mean(honest), '%.0f'),
@@ -496,7 +453,7 @@ def selfish(out, seeds):
     print('| seed | no selfish, bid cap: mission time (s) | no selfish, no cap | same run? |')
     print('|---|---|---|---|')
     for s in seeds:
-        cap, plain = base_run(out, 'bidcap', s), base_run(out, 'faithful', s)
+        cap, plain = base_run(runs, 'bidcap', s), base_run(runs, 'faithful', s)
         if cap is None or plain is None:
             continue
         print('| %d | %s | %s | %s |' % (s, fmt(mission_time(cap)), fmt(mission_time(plain)),
@@ -513,37 +470,39 @@ def same_run(a, b):
 PARTS = {'packets': packets, 'test2': test2, 'rounding': rounding, 'intruder': intruder, 'selfish': selfish}
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    p.add_argument('--out', default=os.path.join(tempfile.gettempdir(), 'bench_wire'))
-    p.add_argument('--seeds', default='0-9')
-    p.add_argument('--only', default='packets,test2,rounding,intruder,selfish')
-    p.add_argument('--no-run', action='store_true', help='only print the tables of the bags that exist')
-    a = p.parse_args()
-    from swarm_runtime.batch.cli import parse_seeds
-    seeds = parse_seeds(a.seeds)
-    parts = [x for x in a.only.split(',') if x]
-    unknown = [x for x in parts if x not in PARTS]
-    if unknown:
-        p.error('--only: unknown part %r (valid: %s)' % (unknown[0], ','.join(PARTS)))
-    os.makedirs(a.out, exist_ok=True)
-    if not a.no_run:
-        MODE['plan'] = True
-        with contextlib.redirect_stdout(io.StringIO()):
-            for part in parts:
-                PARTS[part](a.out, seeds)
-        MODE['plan'] = False
-        print('bench_wire: %d runs to do in %s (bags kept; delete one to run it again)' % (len(JOBS), a.out),
-              file=sys.stderr)
-        execute(a.out)
-    text = io.StringIO()
-    with contextlib.redirect_stdout(text):
-        print('## Wire-format measurements (bench/bench_wire.py --seeds %s)' % a.seeds)
+def text(runs, seeds, parts=tuple(PARTS), title='## Wire-format measurements (make wire)'):
+    """The markdown of the tables of ``parts`` over ``seeds``."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        print('%s, seeds %s' % (title, ','.join(map(str, seeds))))
         for part in parts:
-            PARTS[part](a.out, seeds)
-    sys.stdout.write(text.getvalue())
-    with open(os.path.join(a.out, 'tables.md'), 'w') as f:
-        f.write(text.getvalue())
+            PARTS[part](runs, seeds)
+    return out.getvalue()
+
+
+def write(root, points, out_md, layout='{point}/{test}'):
+    """Write the tables of a wire sweep's folder to OUT_MD (and ROOT/packets.json)."""
+    seeds = sorted((points.get(MAIN_POINT) or {}).get('seeds') or [])
+    md = text(Runs(root, layout), seeds)
+    with open(out_md, 'w') as f:
+        f.write(md)
+    return md
+
+
+def main(argv=None):
+    """wire_table ROOT [SEEDS]: the tables of a wire sweep's folder (seeds: those of its main point)."""
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv:
+        sys.exit('usage: python3 -m analysis.wire_table ROOT [SEEDS, e.g. 0-9]')
+    root = argv[0]
+    if len(argv) > 1:
+        from swarm_runtime.batch.cli import parse_seeds
+        seeds = parse_seeds(argv[1])
+    else:
+        folder = os.path.join(root, MAIN_POINT, TEST)
+        seeds = sorted(int(n[4:]) for n in os.listdir(folder) if n.startswith('seed') and n[4:].isdigit()) \
+            if os.path.isdir(folder) else []
+    sys.stdout.write(write(root, {MAIN_POINT: {'seeds': seeds}}, os.path.join(root, 'tables.md')))
 
 
 if __name__ == '__main__':
