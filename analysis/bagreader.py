@@ -366,6 +366,15 @@ def run_from_records(records, source, name='run'):
     return fill_run(run, _to_sec(first[2], first[3]), _to_sec(last[2], last[3]), len(records), counts, messages)
 
 
+def _link_record(ln):
+    """channel_links' entry of one LinkStats."""
+    rec = {'src': ln.src, 'dst': ln.dst, 'topic': ln.topic}
+    rec.update({f: int(getattr(ln, f)) for f in _LINK_FIELDS})
+    rec.update({f: float(getattr(ln, f)) for f in _LINK_FLOATS})
+    rec.update({f: (int(getattr(ln, f)) if hasattr(ln, f) else None) for f in _LINK_CAUSES})
+    return rec
+
+
 def _to_sec(secs, nsecs):
     return float(secs) + float(nsecs) / 1e9   # genpy.Time.to_sec
 
@@ -430,12 +439,7 @@ def fill_run(run, start, end, message_count, topic_counts, messages):
                                              int(ln.delivered_msgs), int(ln.queue_length), float(ln.bps))
                                             for ln in msg.links]))
             for ln in msg.links:
-                rec = {'src': ln.src, 'dst': ln.dst, 'topic': ln.topic}
-                rec.update({f: int(getattr(ln, f)) for f in _LINK_FIELDS})
-                rec.update({f: float(getattr(ln, f)) for f in _LINK_FLOATS})
-                rec.update({f: (int(getattr(ln, f)) if hasattr(ln, f) else None)
-                            for f in _LINK_CAUSES})
-                links[(ln.src, ln.dst, ln.topic)] = rec  # cumulative: the last one counts
+                links[(ln.src, ln.dst, ln.topic)] = ln  # cumulative: the last one counts
             continue
         relayed = _relayed_state(topic)
         if relayed is not None:
@@ -490,7 +494,7 @@ def fill_run(run, start, end, message_count, topic_counts, messages):
         else:
             continue
         agents.add(agent)
-    run.channel_links = [links[k] for k in sorted(links)]
+    run.channel_links = [_link_record(links[k]) for k in sorted(links)]
     run.agents = sort_agents(agents)
     # Robots are the agents with a vehicle; BASE is never one, even if it publishes a position.
     run.robots = sort_agents((set(run.odom) | set(run.task_utility) | set(run.battery)) - {'BASE'})
