@@ -1,7 +1,8 @@
 """The engines a sweep runs its seeds on; each gives ``submit(task) -> future``, ``close()``.
 
-- ``LocalEngine(jobs)``: ``jobs`` threads, each driving one seed subprocess at a time
-  (seed.run_isolated), so every seed runs in a process of its own;
+- ``LocalEngine(jobs)``: ``jobs`` threads, each driving one seed process at a time
+  (seed.run_isolated: forked by the thread's seed server), so every seed runs in a process of
+  its own;
 - ``DaskEngine(jobs, scheduler)``: Dask distributed. With ``scheduler`` (tcp://HOST:8786) the
   client joins that cluster; without, it starts a LocalCluster of ``jobs`` worker processes of
   one thread each. Every seed is one task (seed.run_isolated, the task's files inside it);
@@ -40,6 +41,7 @@ class LocalEngine(object):
             self.pool.shutdown(wait=False, cancel_futures=True)
             seed_mod.kill_all()
         self.pool.shutdown(wait=True, cancel_futures=True)
+        seed_mod.close_servers()
 
 
 class DaskEngine(object):

@@ -8,16 +8,21 @@ report.md and run.log; run.bag is written only with ``keep_bags``, the figures d
 lowest seed of the sweep file's range per point and test). The files a task names travel in it
 (``materialise``): a worker needs the package, not the client's file system.
 
-``run_isolated`` is what the engines call: ``run_seed`` in a subprocess of its own
-(``python3 -m swarm_runtime.sweep.seed``) with PYTHONHASHSEED=0, whatever the worker's
-environment (a Dask worker does not inherit the batch runner's pinned hash seed, and the
-iteration order of a set of agent names must not differ), stopped at ``wall_limit`` wall
-seconds (status 3, ``timeout``). The subprocess dies with the thread that started it
-(PR_SET_PDEATHSIG), so a killed worker leaves no seed running.
+``run_isolated`` is what the engines call: ``run_seed`` in a process of its own with
+PYTHONHASHSEED=0, whatever the worker's environment (a Dask worker does not inherit the batch
+runner's pinned hash seed, and the iteration order of a set of agent names must not differ),
+stopped at ``wall_limit`` wall seconds (status 3, ``timeout``). That process is forked from a
+seed server (``python3 -m swarm_runtime.sweep.seed --serve``, one per engine thread, started
+with PYTHONHASHSEED=0), which has imported the batch runner, every node module and the
+analysis once: a seed skips about half a CPU second of imports, and every seed still starts
+from the same state, that of a server that has run nothing. The server dies with the thread
+that started it, and a seed with its server (PR_SET_PDEATHSIG), so a killed worker leaves no
+seed running.
 """
 import hashlib
 import os
 import pickle
+import select
 import shutil
 import signal
 import subprocess
@@ -27,8 +32,10 @@ import threading
 import time
 
 TIMEOUT_STATUS = 3
-_running = set()            # the seed subprocesses of this process (killed on Ctrl-C)
+_running = set()            # the seed servers with a seed running (killed on Ctrl-C)
 _lock = threading.Lock()
+_local = threading.local()  # this thread's SeedServer
+_servers = set()            # every SeedServer of this process (closed by close_servers)
 
 
 def materialise(task, root=None):
@@ -87,35 +94,123 @@ def _die_with_parent():
 
 
 def run_isolated(task, wall_limit=1800.0):
-    """run_seed in a subprocess with PYTHONHASHSEED=0, stopped after wall_limit s (engines' call)."""
-    env = dict(os.environ, PYTHONHASHSEED='0')
+    """run_seed in a process of its own (forked by this thread's seed server), stopped after
+    wall_limit s (the engines' call)."""
     start = time.monotonic()
+    server = getattr(_local, 'server', None)
+    if server is None or not server.alive():
+        server = _local.server = SeedServer()
     with tempfile.TemporaryDirectory(prefix='sweep_task_') as tmp:
         out = os.path.join(tmp, 'result.pickle')
         with open(os.path.join(tmp, 'task.pickle'), 'wb') as f:
             pickle.dump(task, f)
-        log = open(os.path.join(tmp, 'stderr'), 'w+')
-        proc = subprocess.Popen([sys.executable, '-m', 'swarm_runtime.sweep.seed', os.path.join(tmp, 'task.pickle'), out],
-                                env=env, stdin=subprocess.DEVNULL, stdout=log, stderr=log,
-                                start_new_session=True, preexec_fn=_die_with_parent)
+        log = os.path.join(tmp, 'stderr')
         with _lock:
-            _running.add(proc)
+            _running.add(server)
         try:
-            proc.wait(timeout=wall_limit)
-        except subprocess.TimeoutExpired:
-            _kill(proc)
-            return _failed(task, TIMEOUT_STATUS, time.monotonic() - start, 'stopped at the wall limit of %.0f s'
-                           % wall_limit, timeout=True)
+            code = server.run(os.path.join(tmp, 'task.pickle'), out, log, start + wall_limit)
         finally:
             with _lock:
-                _running.discard(proc)
-        if proc.returncode == 0 and os.path.isfile(out):
+                _running.discard(server)
+        if code is None:
+            return _failed(task, TIMEOUT_STATUS, time.monotonic() - start, 'stopped at the wall limit of %.0f s'
+                           % wall_limit, timeout=True)
+        if code == 0 and os.path.isfile(out):
             with open(out, 'rb') as f:
                 return pickle.load(f)
-        log.seek(0)
-        tail = log.read()[-2000:]
-        return _failed(task, TIMEOUT_STATUS if proc.returncode < 0 else 3, time.monotonic() - start,
-                       'seed process ended with %d: %s' % (proc.returncode, tail.strip().splitlines()[-1:] or ''))
+        tail = ''
+        if os.path.isfile(log):
+            with open(log, errors='replace') as f:
+                tail = f.read()[-2000:]
+        return _failed(task, TIMEOUT_STATUS if code < 0 else 3, time.monotonic() - start,
+                       'seed process ended with %d: %s' % (code, tail.strip().splitlines()[-1:] or ''))
+
+
+class ServerLost(RuntimeError):
+    """The seed server ended (it is started again for the next seed)."""
+
+
+class SeedServer(object):
+    """A ``--serve`` process of this thread: ``run(task, result, log, deadline)`` -> the seed's
+    exit code, or None when it was killed at the deadline (time.monotonic())."""
+
+    def __init__(self):
+        self.errors = tempfile.TemporaryFile()
+        self.proc = subprocess.Popen([sys.executable, '-m', 'swarm_runtime.sweep.seed', '--serve'],
+                                     env=dict(os.environ, PYTHONHASHSEED='0'), stdin=subprocess.PIPE,
+                                     stdout=subprocess.PIPE, stderr=self.errors, start_new_session=True,
+                                     preexec_fn=_die_with_parent)
+        self.buffer = b''
+        self.child = self.last_child = None     # the pid of the seed running, of the last one
+        self.last_exit = None                   # the last seed's exit code (-9: killed)
+        with _lock:
+            _servers.add(self)
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def run(self, task_path, result_path, log_path, deadline):
+        try:
+            self.proc.stdin.write(('%s\t%s\t%s\n' % (task_path, result_path, log_path)).encode())
+            self.proc.stdin.flush()
+            self.child = self.last_child = int(self._line(None).split()[1])
+            line = self._line(deadline)
+            if line is None:     # the wall limit: kill the seed, then hear the server reap it
+                self.kill_child()
+                self.last_exit = int(self._line(None).split()[1])
+                return None
+            self.last_exit = int(line.split()[1])
+            return self.last_exit
+        except (OSError, ValueError, IndexError, ServerLost):
+            self.kill()
+            self.errors.seek(0)
+            why = self.errors.read().decode(errors='replace').strip().splitlines()[-1:]
+            with open(log_path, 'a') as f:
+                f.write('sweep: the seed server ended: %s\n' % (why[0] if why else 'no message'))
+            return 1
+        finally:
+            self.child = None
+
+    def _line(self, deadline):
+        """The server's next line, or None at the deadline; ServerLost if it ended."""
+        fd = self.proc.stdout.fileno()
+        while b'\n' not in self.buffer:
+            wait = None if deadline is None else max(0.0, deadline - time.monotonic())
+            if not select.select([fd], [], [], wait)[0]:
+                return None
+            chunk = os.read(fd, 4096)
+            if not chunk:
+                raise ServerLost('seed server ended')
+            self.buffer += chunk
+        line, self.buffer = self.buffer.split(b'\n', 1)
+        return line.decode()
+
+    def kill_child(self):
+        pid = self.child
+        if pid is None:
+            return
+        for kill in (lambda: os.killpg(pid, signal.SIGKILL), lambda: os.kill(pid, signal.SIGKILL)):
+            try:
+                kill()
+            except OSError:
+                pass
+
+    def close(self):
+        """End the server when it is idle (its stdin closed), else kill it."""
+        try:
+            self.proc.stdin.close()
+            self.proc.wait(timeout=10)
+        except (OSError, subprocess.TimeoutExpired):
+            self.kill()
+        self.errors.close()
+
+    def kill(self):
+        self.kill_child()
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        except OSError:
+            pass
+        self.proc.wait()
 
 
 def _failed(task, status, wall, why, timeout=False):
@@ -124,24 +219,88 @@ def _failed(task, status, wall, why, timeout=False):
             'workdir': None, 'files': {'run.log': ('sweep: %s\n' % why).encode()}}
 
 
-def _kill(proc):
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except OSError:
-        pass
-    proc.wait()
-
-
 def kill_all():
-    """Stop every seed subprocess of this process (the local engine on Ctrl-C)."""
+    """Stop every seed of this process and its server (the local engine on Ctrl-C)."""
     with _lock:
-        procs = list(_running)
-    for p in procs:
-        _kill(p)
+        servers = list(_running)
+    for s in servers:
+        s.kill()
+
+
+def close_servers():
+    """End every seed server of this process (the local engine's close)."""
+    with _lock:
+        servers = list(_servers)
+        _servers.clear()
+    for s in servers:
+        s.close()
+
+
+def preload():
+    """Import what a seed runs: the batch runner, every node's module, the analysis."""
+    import importlib
+    from swarm_runtime import node_table
+    modules = {'swarm_runtime.batch.seed', 'swarm_runtime.batch.runner', 'analysis.pipeline', 'rosbag'}
+    for node in node_table.NODES.values():
+        modules.add(node.cls.split(':')[0])
+        modules.update(ref.split(':')[0] for ref in (node.uses or {}).values())
+    for name in sorted(modules):
+        importlib.import_module(name)
+
+
+def serve():
+    """The seed server: reads 'TASK\\tRESULT\\tLOG' lines, forks a child per line that runs main
+    on it with its output in LOG, and writes 'pid N' and then 'exit CODE' for each."""
+    import gc
+    preload()
+    gc.collect()
+    gc.freeze()     # the imported modules: no child copies or scans them again
+    for line in sys.stdin:
+        task_path, result_path, log_path = line.rstrip('\n').split('\t')
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:
+            _child(task_path, result_path, log_path)
+        sys.stdout.write('pid %d\n' % pid)
+        sys.stdout.flush()
+        _, status = os.waitpid(pid, 0)
+        sys.stdout.write('exit %d\n' % os.waitstatus_to_exitcode(status))
+        sys.stdout.flush()
+    return 0
+
+
+def _child(task_path, result_path, log_path):
+    """A forked seed: its own session, dies with the server, output in LOG; never returns."""
+    code = 1
+    try:
+        os.setsid()
+        _die_with_parent()
+        fd = os.open(log_path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        os.dup2(fd, 1)
+        os.dup2(fd, 2)
+        os.close(fd)
+        fd = os.open(os.devnull, os.O_RDONLY)
+        os.dup2(fd, 0)
+        os.close(fd)
+        code = main([task_path, result_path])
+    except SystemExit as err:
+        code = err.code if isinstance(err.code, int) else 1
+    except BaseException:
+        import traceback
+        traceback.print_exc()
+    finally:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        finally:
+            os._exit(code)
 
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
+    if argv == ['--serve']:
+        return serve()
     with open(argv[0], 'rb') as f:
         task = pickle.load(f)
     result = run_seed(task)
