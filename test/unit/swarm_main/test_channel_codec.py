@@ -15,7 +15,10 @@ ROSTER = ['BASE', 'robot1', 'robot2', 'robot3']
 CLASSES = {'state': StateRelay, 'statestamp': IdStampArray, 'TrustTable': IdValArray, 'bid': Bid,
            'taskstatus': TaskStatus, 'task': Task}
 T = genpy.Time.from_sec
-SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# derandomize: the same examples in every run (CI must not depend on the draw); the size check
+# is a warning about the generator, not about the codec
+SETTINGS = settings(max_examples=60, deadline=None, derandomize=True,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 names = st.sampled_from(ROSTER)
 times = st.floats(0.0, 160000.0)
