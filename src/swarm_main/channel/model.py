@@ -266,6 +266,7 @@ class Channel(object):
         self.accept = accept
         self.max_queue = check('max_queue', max_queue, int, low=0)
         self.queue_discipline = check('queue_discipline', queue_discipline, str, choices=DISCIPLINES)
+        self._fifo_queues = self.queue_discipline != 'per_topic'    # each link's queue is a _Fifo
         if len(set(agents)) != len(agents):
             raise ParamError("parameter agents: invalid value %r (duplicate names)" % (agents,))
         self.agents = list(agents)
@@ -307,16 +308,26 @@ class Channel(object):
             raise KeyError(src)
         targets = self._targets.get(src, ()) if dst is None else [self.links[(src, dst)]]
         blocked = self.blocked
+        fifo = self._fifo_queues
         for link in targets:
             # Start what can start first, so the queue bound sees the queue as it is now
             # (inside min_dist it is empty: the link drains at once).
-            if link.queue or link.busy_until > now:
+            idle = link.busy_until <= now and not (link.queue.items if fifo else link.queue)
+            if not idle:
                 self._service(link, now)
-            s = self._stats(link, topic)
+            s = link.topics.get(topic) or self._stats(link, topic)
             s.offered_msgs += 1
             s.offered_bytes += nbytes
             if blocked is not None and blocked(src, link.dst, now):
                 s.drop(nbytes, 'fault')
+                continue
+            if idle and fifo:
+                # An idle link with an empty FIFO starts the message now: what queueing it and
+                # serving the queue does, without the queue (the same draw, drops and times).
+                self._transmit(link, s, self.distance(src, link.dst), now, now, topic, payload, nbytes, False)
+                link.wake = None
+                if self._cuts and link.busy_until > now:
+                    self._busy.add(link.index)
                 continue
             entry = (now, topic, payload, nbytes)
             dropped = link.queue.offer(entry)
@@ -350,46 +361,22 @@ class Channel(object):
         if not link.queue and link.busy_until <= now:
             return
         src, dst = link.src, link.dst
-        dist = self.distance(src, dst)
-        if math.isfinite(dist) and self.model.unlimited(dist):
-            self._cut_short(link, dist, now)
+        dist = None     # measured when needed: a cut needs a transmission on the air
+        if self._cuts and link.busy_until > now:
+            dist = self.distance(src, dst)
+            if math.isfinite(dist) and self.model.unlimited(dist):
+                self._cut_short(link, dist, now)
         while link.queue:
             sent, topic, payload, nbytes = link.queue.head()
             start = max(sent, link.busy_until)
             if start > now:
                 break
+            if dist is None:
+                dist = self.distance(src, dst)
             link.queue.pop()
             s = self._stats(link, topic)
             s.queued -= 1
-            # Unknown position (no odometry yet) counts as out of range.
-            bps = self.model.bps(dist) if math.isfinite(dist) else 0.0
-            # The draw is taken for every message, so the sequence per link stays aligned.
-            draw = link.rng.random()
-            if self.blocked is not None and self.blocked(src, dst, start):
-                s.drop(nbytes, 'fault')
-                continue
-            if bps <= 0.0:
-                s.drop(nbytes, 'range')
-                continue
-            tx = 0.0 if math.isinf(bps) else nbytes * 8.0 / bps
-            link.busy_until = start + tx
-            loss = self.model.loss(dist)
-            if draw < loss:
-                link.current = None
-                s.drop(nbytes, 'loss')
-                continue
-            if self.extra_loss is not None and draw < loss + (1.0 - loss) * self.extra_loss(src, dst, start):
-                link.current = None
-                s.drop(nbytes, 'fault')
-                continue
-            arrival = start + tx + dist / self.sound_speed
-            if self.fifo:
-                arrival = max(arrival, link.last_arrival)
-                link.prev_arrival, link.last_arrival = link.last_arrival, arrival
-            self._seq += 1
-            delivery = Delivery(src, dst, topic, payload, nbytes, sent, arrival)
-            heapq.heappush(self._in_flight, (arrival, self._seq, delivery))
-            link.current = (self._seq, delivery)
+            self._transmit(link, s, dist, start, sent, topic, payload, nbytes, True)
         # Book the link's next event: its head's start, and its airtime if it can be cut short.
         if link.queue:
             t = max(link.queue.head()[0], link.busy_until)
@@ -400,6 +387,41 @@ class Channel(object):
             link.wake = None
         if self._cuts and link.busy_until > now:
             self._busy.add(link.index)
+
+    def _transmit(self, link, s, dist, start, sent, topic, payload, nbytes, check_blocked):
+        """Put one message on the air at ``start`` (or drop it: fault, range, loss).
+        ``check_blocked``: ask the fault schedule (not needed when the caller just did, at the
+        same time)."""
+        src, dst = link.src, link.dst
+        # Unknown position (no odometry yet) counts as out of range.
+        bps = self.model.bps(dist) if math.isfinite(dist) else 0.0
+        # The draw is taken for every message, so the sequence per link stays aligned.
+        draw = link.rng.random()
+        if check_blocked and self.blocked is not None and self.blocked(src, dst, start):
+            s.drop(nbytes, 'fault')
+            return
+        if bps <= 0.0:
+            s.drop(nbytes, 'range')
+            return
+        tx = 0.0 if math.isinf(bps) else nbytes * 8.0 / bps
+        link.busy_until = start + tx
+        loss = self.model.loss(dist)
+        if draw < loss:
+            link.current = None
+            s.drop(nbytes, 'loss')
+            return
+        if self.extra_loss is not None and draw < loss + (1.0 - loss) * self.extra_loss(src, dst, start):
+            link.current = None
+            s.drop(nbytes, 'fault')
+            return
+        arrival = start + tx + dist / self.sound_speed
+        if self.fifo:
+            arrival = max(arrival, link.last_arrival)
+            link.prev_arrival, link.last_arrival = link.last_arrival, arrival
+        self._seq += 1
+        delivery = Delivery(src, dst, topic, payload, nbytes, sent, arrival)
+        heapq.heappush(self._in_flight, (arrival, self._seq, delivery))
+        link.current = (self._seq, delivery)
 
     def _cut_short(self, link, dist, now):
         """The link is inside min_dist now: unlimited from here on, so a transmission begun at a
