@@ -17,6 +17,8 @@ class is built like any node (it checks the clock's parameters and publishes the
 BASE``; no wall value may reach the bag) and, on the screen only, the live progress line
 ``progress: sim T s, real-time factor F, ...`` every ``/clock/progress_period`` wall seconds.
 """
+import contextlib
+import gc
 import re
 import sys
 import time
@@ -57,6 +59,27 @@ def duration_status(clock_node):
 class Interrupted(Exception):
     """Ctrl-C or SIGTERM reached a run (``BatchRun.interrupt``): the loop stopped between two
     events, the bag is closed, no shutdown hook ran (no verdict: the mission did not end)."""
+
+
+# The cyclic garbage collector's generation thresholds during the event loop (CPython's
+# defaults: 700, 10, 10). A run allocates message objects at a high rate, nearly all freed by
+# reference counting, and the defaults scan the young objects every 700 allocations (15 % of a
+# 100-AUV run's CPU). The nodes built before the loop are frozen out of every scan.
+GC_THRESHOLDS = (50000, 20, 10)
+
+
+@contextlib.contextmanager
+def collector_tuned(thresholds=GC_THRESHOLDS):
+    """The event loop with ``thresholds`` and what exists before it frozen; both undone after."""
+    before = gc.get_threshold()
+    gc.collect()
+    gc.freeze()
+    gc.set_threshold(*thresholds)
+    try:
+        yield
+    finally:
+        gc.set_threshold(*before)
+        gc.unfreeze()
 
 
 class BatchRun(object):
@@ -181,7 +204,8 @@ class BatchRun(object):
         try:
             if self.build():
                 self.wall_start = self.last_screen_progress = time.monotonic()
-                self.loop()
+                with collector_tuned():
+                    self.loop()
             self.finish()
         finally:
             if self.recorder is not None:
