@@ -111,7 +111,9 @@ class NodeContext(object):
 
     # -- topics and services --------------------------------------------------------------
     def publisher(self, topic, msg_class, latch=False, queue_size=10):
-        """An object with ``publish(msg)``."""
+        """An object with ``publish(msg)`` and ``publish_serialized(data)``: a message of
+        ``msg_class`` (without a header) given as the bytes it serialises to, as a channel
+        forwards what it received; a runtime may deliver those bytes without re-serialising."""
         raise NotImplementedError
 
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
@@ -119,10 +121,11 @@ class NodeContext(object):
         part of the scenario, so start-up waits until it is connected."""
         raise NotImplementedError
 
-    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True, with_bytes=False):
         """For the channel: ``callback(msg, nbytes)`` with the message and its serialised size,
         or ``callback(None, error_text)`` for a message of another type or that does not
-        deserialise (counted and dropped by the node)."""
+        deserialise (counted and dropped by the node). ``with_bytes``: a third argument, the
+        serialised bytes (None with an error)."""
         raise NotImplementedError
 
     def service(self, name, srv_class, handler):

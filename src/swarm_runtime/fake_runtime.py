@@ -32,8 +32,12 @@ def config(name):
 
 
 class FakePublisher(object):
-    def __init__(self, ctx, topic, latch):
-        self.ctx, self.topic, self.latch = ctx, topic, latch
+    def __init__(self, ctx, topic, latch, msg_class=None):
+        self.ctx, self.topic, self.latch, self.msg_class = ctx, topic, latch, msg_class
+
+    def publish_serialized(self, data):
+        """Noted (and looped back) as the message of ``data``, as publish(msg) would be."""
+        self.publish(self.msg_class().deserialize(data))
 
     def publish(self, msg):
         self.ctx.publications.append((self.ctx.time, self.topic, msg))
@@ -84,13 +88,14 @@ class FakeContext(NodeContext):
 
     # -- topics and services --------------------------------------------------------------
     def publisher(self, topic, msg_class, latch=False, queue_size=10):
-        return FakePublisher(self, self.resolve(topic), latch)
+        return FakePublisher(self, self.resolve(topic), latch, msg_class)
 
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
         self.subscriptions.setdefault(self.resolve(topic), []).append((msg_class, callback, False, required))
 
-    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
-        self.subscriptions.setdefault(self.resolve(topic), []).append((msg_class, callback, True, required))
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True, with_bytes=False):
+        self.subscriptions.setdefault(self.resolve(topic), []).append(
+            (msg_class, callback, 'with_bytes' if with_bytes else True, required))
 
     def deliver(self, topic, msg):
         """Hand ``msg`` to every subscriber of ``topic`` (raw subscribers get its size)."""
@@ -98,10 +103,11 @@ class FakeContext(NodeContext):
             if raw:
                 buf = io.BytesIO()
                 msg.serialize(buf)
+                extra = (buf.getvalue(),) if raw == 'with_bytes' else ()
                 if msg._type != msg_class._type:
-                    callback(None, 'type %s, expected %s' % (msg._type, msg_class._type))
+                    callback(None, 'type %s, expected %s' % (msg._type, msg_class._type), *((None,) if extra else ()))
                 else:
-                    callback(msg, len(buf.getvalue()))
+                    callback(msg, len(buf.getvalue()), *extra)
             else:
                 callback(msg)
 
@@ -110,14 +116,15 @@ class FakeContext(NodeContext):
         for msg_class, callback, raw, _ in self.subscriptions.get(self.resolve(topic), []):
             if not raw:
                 continue
+            extra = raw == 'with_bytes'
             try:
                 if type_name != msg_class._type:
                     raise ValueError('type %s, expected %s' % (type_name, msg_class._type))
                 msg = msg_class().deserialize(data)
             except Exception as err:
-                callback(None, str(err))
+                callback(None, str(err), None) if extra else callback(None, str(err))
                 continue
-            callback(msg, len(data))
+            callback(msg, len(data), bytes(data)) if extra else callback(msg, len(data))
 
     def published(self, topic):
         topic = self.resolve(topic)

@@ -66,7 +66,7 @@ from swarm_main.channel import modem as modemmod
 from swarm_runtime.convert import point, stamp
 from swarm_runtime.nodeutil import agent_set, scenario_nodes
 from swarm_runtime.params import ParamError
-from swarm_main.channel.codec import Rejected
+from swarm_main.channel.codec import Rejected, ros_bytes
 from swarm_main.channel.wire import CODECS, Wire
 
 # The node that publishes out/<topic> in each agent: the channel waits at start-up for the
@@ -163,6 +163,10 @@ class GlobalSync(object):
         self.selfish = frozenset(f.agent for f in self.adv.selfish)
         checked = self.wire.framed or self.adv or self.bounds
         accept = self.accept if checked else None
+        # Nothing reads or changes a message between its out/ and its in/ topics: the channel
+        # carries the sender's bytes and forwards them as they are (the bytes a re-serialised
+        # copy would have), and holds bytes, not message objects, in its queues.
+        self.forward_bytes = not checked
         # the channel model, faults and positions: the core the channel server shares
         self.core = ChannelCore.from_params(
             ctx, agents, self.adv.channel_agents(), positions, self.faults, self.wire.kind,
@@ -188,7 +192,7 @@ class GlobalSync(object):
             kind = nodes['base'] if a == base else nodes['robot']
             for t, cls in self.classes.items():
                 ctx.subscribe_raw('/%s/out/%s' % (a, t), cls, functools.partial(self.on_out, a, t),
-                                  queue_size=100, required=PUBLISHER_OF.get(t) in kind)
+                                  queue_size=100, required=PUBLISHER_OF.get(t) in kind, with_bytes=True)
         for r in robots:
             if r not in fixed:
                 ctx.subscribe('/%s/odom' % r, Odometry, functools.partial(self.on_odom, r), queue_size=1,
@@ -312,7 +316,7 @@ class GlobalSync(object):
     def on_depleted(self, msg):
         self.depleted = frozenset(a for a in msg.data.split(',') if a)
 
-    def on_out(self, src, topic, msg, nbytes):
+    def on_out(self, src, topic, msg, nbytes, data=None):
         if src in self.depleted:
             return
         if msg is None:   # untrusted input: count, warn, never crash
@@ -329,6 +333,9 @@ class GlobalSync(object):
                 self.pubs[(agent, t)].publish(m)
             if msg is None:
                 return
+        if self.forward_bytes:
+            self.core.offer(src, topic, data if data is not None else ros_bytes(msg), nbytes, now, key=topic)
+            return
         try:
             payload, nbytes = self.wire.send(topic, msg, src, nbytes, now)
             if self.adv:
@@ -359,8 +366,11 @@ class GlobalSync(object):
         if self.adv:
             for topic, payload, nbytes in self.adv.due(now):
                 self.channel.send(adv.INTRUDER, topic, payload, nbytes, now)
+        forward = self.forward_bytes
         for d in self.channel.advance(now):
-            if d.dst != adv.INTRUDER:
+            if forward:
+                self.pubs[(d.dst, d.topic)].publish_serialized(d.payload)
+            elif d.dst != adv.INTRUDER:
                 self.pubs[(d.dst, d.topic)].publish(d.payload)
 
     def on_stats(self, now):

@@ -106,6 +106,9 @@ def serialize(msg):
     return buff.getvalue()
 
 
+WITH_BYTES = 'with_bytes'   # a raw subscription's mark: its callback gets the bytes too
+
+
 class Topic(object):
     __slots__ = ('name', 'subs', 'latched', 'publishers', 'types')
 
@@ -144,6 +147,16 @@ class Publisher(object):
             bus.recorder.write(self.topic.name, cls, data, bus.scheduler.now, self.callerid, self.latch)
         # at this sim time, after every event already scheduled for it (Scheduler.at)
         bus.scheduler.instant.append((bus.deliver, (self.topic, cls, data, self.latch)))
+
+    def publish_serialized(self, data):
+        """The message of ``data`` (this publisher's class, no header): recorded and delivered
+        as those bytes, as publish would after serialising it."""
+        if self.header:
+            raise TypeError('publish_serialized: %s has a header' % self.msg_class._type)
+        bus = self.bus
+        if bus.recorder is not None:
+            bus.recorder.write(self.topic.name, self.msg_class, data, bus.scheduler.now, self.callerid, self.latch)
+        bus.scheduler.instant.append((bus.deliver, (self.topic, self.msg_class, data, self.latch)))
 
 
 class MutatedMessage(RuntimeError):
@@ -192,7 +205,8 @@ class Bus(object):
             if sub_class is not cls and sub_class._type != cls._type:
                 if raw:
                     self.current = ctx
-                    callback(None, 'type %s, expected %s' % (cls._type, sub_class._type))
+                    error = 'type %s, expected %s' % (cls._type, sub_class._type)
+                    callback(None, error, None) if raw is WITH_BYTES else callback(None, error)
                 elif (topic.name, ctx.full_name) not in self.type_warned:
                     # rospy refuses the connection: the subscriber never hears this publisher
                     self.type_warned.add((topic.name, ctx.full_name))
@@ -212,10 +226,12 @@ class Bus(object):
             elif msg is None:
                 msg = cls().deserialize(data)
             self.current = ctx
-            if raw:
-                callback(msg, len(data))
-            else:
+            if not raw:
                 callback(msg)
+            elif raw is WITH_BYTES:
+                callback(msg, len(data), data)
+            else:
+                callback(msg, len(data))
             if self.check_received:
                 self.check_unchanged(msg, data, topic, ctx)
 
@@ -306,8 +322,8 @@ class BatchContext(NodeContext):
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
         self._subscribe(topic, msg_class, callback, False, required)
 
-    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
-        self._subscribe(topic, msg_class, callback, True, required)
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True, with_bytes=False):
+        self._subscribe(topic, msg_class, callback, WITH_BYTES if with_bytes else True, required)
 
     def service(self, name, srv_class, handler):
         self.bus.services[self.resolve(name)] = (self, srv_class, handler)

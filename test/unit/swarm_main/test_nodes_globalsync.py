@@ -68,3 +68,29 @@ def test_a_large_swarm_gets_changed_entries_only_less_often_and_the_same_totals(
 def test_stats_all_links_up_to_is_checked():
     with pytest.raises(ParamError, match=r'^parameter ~stats_all_links_up_to: invalid value 0 \(must be >= 1\)'):
         make('globalsync', robots=2, private={'stats_all_links_up_to': 0})
+
+
+def test_the_faithful_channel_queues_and_forwards_the_senders_bytes():
+    from swarm_main.channel.codec import ros_bytes
+    ctx, node = make('globalsync', robots=3, private={'tick': 0.05, 'min_dist': 7.0, 'max_dist': 20.0,
+                                                      'max_bps': 1000.0})   # Test 2's channel
+    assert node.forward_bytes                     # ros codec, no auth, no adversary, no bounds
+    from nav_msgs.msg import Odometry
+    for k, robot in enumerate(('robot1', 'robot2', 'robot3')):   # 10-12 m apart: the band, queues fill
+        odom = Odometry()
+        odom.pose.pose.position.x = 10.0 + k
+        ctx.deliver('/%s/odom' % robot, odom)
+    sent = relay('robot1', 0.5)
+    ctx.advance(0.5)
+    for _ in range(3):
+        ctx.deliver('/robot1/out/state', sent)
+    queued = [e for link in node.channel.links.values() for e in link.queue.items]
+    assert queued and all(isinstance(e[2], bytes) for e in queued)
+    ctx.advance(30.0)
+    got = [msg for _t, topic, msg in ctx.publications if topic.endswith('/in/state')]
+    assert got and all(ros_bytes(m) == ros_bytes(sent) for m in got)
+
+
+def test_an_authenticated_channel_checks_each_frame_instead():
+    ctx, node = make('globalsync', robots=3, private={'tick': 0.05, 'auth': True, 'codec': 'compact'})
+    assert not node.forward_bytes

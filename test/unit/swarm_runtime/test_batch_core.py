@@ -194,6 +194,40 @@ def test_subscribers_get_the_message_as_the_wire_gives_it():
     assert heard[2] == (None, 'type std_msgs/Float32, expected std_msgs/Int32')
 
 
+def test_forwarded_bytes_reach_subscribers_and_the_bag_as_a_publish_of_them(tmp_path):
+    heard = []
+    data = bytes([4, 0, 0, 0]) + b'abcd'      # String(data='abcd') as ROS serialises it
+
+    class Fwd(object):
+        def __init__(self, ctx):
+            ctx.publisher('/s', String).publish_serialized(data)
+
+    class Sub(object):
+        def __init__(self, ctx):
+            ctx.subscribe('/s', String, lambda m: heard.append(m.data))
+            ctx.subscribe_raw('/s', String, lambda m, n, raw: heard.append((n, raw)), with_bytes=True)
+            ctx.subscribe_raw('/s', Int32, lambda m, err, raw: heard.append((m, err, raw)), with_bytes=True)
+    bag = str(tmp_path / 'f.bag')
+    run({'f': Fwd, 's': Sub}, [('', 'f'), ('', 's')], bag=bag)
+    assert heard == ['abcd', (8, data), (None, 'type std_msgs/String, expected std_msgs/Int32', None)]
+    with rosbag.Bag(bag) as b:
+        assert [m.data for _t, m, _s in b.read_messages(topics=['/s'])] == ['abcd']
+
+
+def test_a_message_with_a_header_is_not_forwarded_as_bytes():
+    from geometry_msgs.msg import PointStamped
+    errors = []
+
+    class Fwd(object):
+        def __init__(self, ctx):
+            try:
+                ctx.publisher('/p', PointStamped).publish_serialized(b'')
+            except TypeError as err:
+                errors.append(str(err))
+    run({'f': Fwd}, [('', 'f')])
+    assert errors == ['publish_serialized: geometry_msgs/PointStamped has a header']
+
+
 def test_services_are_direct_calls_and_a_missing_server_is_unavailable_at_once():
     got = []
 

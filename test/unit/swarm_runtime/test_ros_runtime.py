@@ -90,3 +90,25 @@ def test_raw_subscription_checks_the_type_and_reports_the_size():
     assert got[-1][0] is None and 'std_msgs/String' in got[-1][1]
     raw(FakeAnyMsg('adaptive_autonomy/StateRelay', b'\x05\x00'))         # cut short
     assert got[-1][0] is None
+
+
+def test_raw_subscription_with_bytes_and_a_forwarding_publisher():
+    import io
+    from adaptive_autonomy.msg import StateRelay
+    got, sent = [], []
+    raw = wiring._Raw(StateRelay, lambda *args: got.append(args), with_bytes=True)
+    msg = StateRelay(sender='robot1', id='robot1', battery=90, task=3)
+    buf = io.BytesIO()
+    msg.serialize(buf)
+    raw(FakeAnyMsg('adaptive_autonomy/StateRelay', buf.getvalue()))
+    assert got[-1] == (msg, len(buf.getvalue()), buf.getvalue())
+    raw(FakeAnyMsg('std_msgs/String', buf.getvalue()))
+    assert got[-1][0] is None and got[-1][2] is None
+
+    class RospyPublisher(object):
+        data_class = StateRelay
+
+        def publish(self, m):
+            sent.append(m)
+    wiring._Publisher(RospyPublisher()).publish_serialized(buf.getvalue())
+    assert sent == [msg]
