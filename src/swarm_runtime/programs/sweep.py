@@ -23,9 +23,11 @@ Then OUT/summary.md and summary.json, and the sweep file's tables.
 Progress: a bar on a terminal, else a line every 10 s; a failed seed is named with its status
 and log. Exit status: the largest of the seeds' (0 verified, 1 not verified, 3 a node raised or
 the seed was stopped), 4 if an analysis failed, 2 a bad sweep file or option (one line names the
-key) or OUT in use, 5 the engine went away, 130 interrupted (only complete seed folders remain).
+key) or OUT in use, 5 the engine went away, 130 interrupted by Ctrl-C or SIGTERM (only complete
+seed folders remain).
 Needs a sourced workspace.
 """
+import signal
 import sys
 
 
@@ -35,6 +37,10 @@ def main(argv=None):
     if not argv or any(a in ('-h', '--help') for a in argv):
         sys.stdout.write(__doc__)
         return 0 if argv else 2
+    # Ctrl-C and SIGTERM end the sweep the same way (130, complete folders only), also when it
+    # was started with SIGINT ignored (a background job of a script), as the batch runner does.
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, signal.default_int_handler)
     from swarm_runtime.sweep import driver, spec
     try:
         path, opts = spec.parse_options(argv)

@@ -285,10 +285,12 @@ def test_help_prints_the_usage(capsys):
 def test_the_default_commands_need_the_vehicle_launch_files(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(os, 'geteuid', lambda: 0)
     monkeypatch.setattr(os.path, 'isfile', lambda path: not path.endswith('vehicle.launch'))
+    before = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
     assert netns_swarm.main(['out:=%s' % (tmp_path / 'o')]) == 2
     assert capsys.readouterr().err == ('netns_swarm: launch/vehicle.launch is not in this package: give '
                                        'agent_command:= and server_command:= (docs/netns.md)\n')
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler   # main's handlers are undone
+    # main's handlers are undone (to what the test process had: a background job may ignore SIGINT)
+    assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before
 
 
 def test_the_server_clock_runs_from_the_line_that_starts_it():
