@@ -121,11 +121,10 @@ class NodeContext(object):
         part of the scenario, so start-up waits until it is connected."""
         raise NotImplementedError
 
-    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True, with_bytes=False):
-        """For the channel: ``callback(msg, nbytes)`` with the message and its serialised size,
-        or ``callback(None, error_text)`` for a message of another type or that does not
-        deserialise (counted and dropped by the node). ``with_bytes``: a third argument, the
-        serialised bytes (None with an error)."""
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
+        """For the channel: ``callback(msg, nbytes, data)`` with the message, its serialised
+        size and bytes, or ``callback(None, error_text, None)`` for a message of another type or
+        that does not deserialise (counted and dropped by the node)."""
         raise NotImplementedError
 
     def service(self, name, srv_class, handler):

@@ -93,21 +93,19 @@ class FakeContext(NodeContext):
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
         self.subscriptions.setdefault(self.resolve(topic), []).append((msg_class, callback, False, required))
 
-    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True, with_bytes=False):
-        self.subscriptions.setdefault(self.resolve(topic), []).append(
-            (msg_class, callback, 'with_bytes' if with_bytes else True, required))
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
+        self.subscriptions.setdefault(self.resolve(topic), []).append((msg_class, callback, True, required))
 
     def deliver(self, topic, msg):
-        """Hand ``msg`` to every subscriber of ``topic`` (raw subscribers get its size)."""
+        """Hand ``msg`` to every subscriber of ``topic`` (raw subscribers get its size and bytes)."""
         for msg_class, callback, raw, _ in list(self.subscriptions.get(self.resolve(topic), [])):
             if raw:
                 buf = io.BytesIO()
                 msg.serialize(buf)
-                extra = (buf.getvalue(),) if raw == 'with_bytes' else ()
                 if msg._type != msg_class._type:
-                    callback(None, 'type %s, expected %s' % (msg._type, msg_class._type), *((None,) if extra else ()))
+                    callback(None, 'type %s, expected %s' % (msg._type, msg_class._type), None)
                 else:
-                    callback(msg, len(buf.getvalue()), *extra)
+                    callback(msg, len(buf.getvalue()), buf.getvalue())
             else:
                 callback(msg)
 
@@ -116,15 +114,14 @@ class FakeContext(NodeContext):
         for msg_class, callback, raw, _ in self.subscriptions.get(self.resolve(topic), []):
             if not raw:
                 continue
-            extra = raw == 'with_bytes'
             try:
                 if type_name != msg_class._type:
                     raise ValueError('type %s, expected %s' % (type_name, msg_class._type))
                 msg = msg_class().deserialize(data)
             except Exception as err:
-                callback(None, str(err), None) if extra else callback(None, str(err))
+                callback(None, str(err), None)
                 continue
-            callback(msg, len(data), bytes(data)) if extra else callback(msg, len(data))
+            callback(msg, len(data), bytes(data))
 
     def published(self, topic):
         topic = self.resolve(topic)

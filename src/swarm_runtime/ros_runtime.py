@@ -122,10 +122,10 @@ class Wiring(object):
 
 class _Raw(object):
     """The AnyMsg callback of ``subscribe_raw``: checks the connection header's type and
-    deserialises, so the node sees ``(msg, nbytes)`` or ``(None, error_text)``."""
+    deserialises, so the node sees ``(msg, nbytes, data)`` or ``(None, error_text, None)``."""
 
-    def __init__(self, msg_class, callback, with_bytes=False):
-        self.msg_class, self.callback, self.with_bytes = msg_class, callback, with_bytes
+    def __init__(self, msg_class, callback):
+        self.msg_class, self.callback = msg_class, callback
 
     def __call__(self, raw):
         try:
@@ -134,10 +134,8 @@ class _Raw(object):
                 raise ValueError('type %s, expected %s' % (type_name, self.msg_class._type))
             msg = self.msg_class().deserialize(raw._buff)
         except Exception as err:   # untrusted input: the node counts it, never crash here
-            return self.callback(None, str(err), None) if self.with_bytes else self.callback(None, str(err))
-        if self.with_bytes:
-            return self.callback(msg, len(raw._buff), bytes(raw._buff))
-        return self.callback(msg, len(raw._buff))
+            return self.callback(None, str(err), None)
+        return self.callback(msg, len(raw._buff), bytes(raw._buff))
 
 
 class _Publisher(object):
@@ -218,8 +216,8 @@ class RosContext(NodeContext):
         self.wiring.subscribe(self.resolve(topic), msg_class, self._locked(callback), queue_size=queue_size,
                               required=required)
 
-    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True, with_bytes=False):
-        self.wiring.subscribe(self.resolve(topic), rospy.AnyMsg, _Raw(msg_class, self._locked(callback), with_bytes),
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
+        self.wiring.subscribe(self.resolve(topic), rospy.AnyMsg, _Raw(msg_class, self._locked(callback)),
                               queue_size=queue_size, required=required)
 
     def service(self, name, srv_class, handler):

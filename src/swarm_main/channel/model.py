@@ -266,7 +266,8 @@ class Channel(object):
         self.accept = accept
         self.max_queue = check('max_queue', max_queue, int, low=0)
         self.queue_discipline = check('queue_discipline', queue_discipline, str, choices=DISCIPLINES)
-        self._fifo_queues = self.queue_discipline != 'per_topic'    # each link's queue is a _Fifo
+        # each link's queue is a _Fifo, so an empty one can be skipped (per_topic's turn moves on pop)
+        self._fifo_queues = self.queue_discipline != 'per_topic'
         if len(set(agents)) != len(agents):
             raise ParamError("parameter agents: invalid value %r (duplicate names)" % (agents,))
         self.agents = list(agents)
@@ -312,10 +313,10 @@ class Channel(object):
         for link in targets:
             # Start what can start first, so the queue bound sees the queue as it is now
             # (inside min_dist it is empty: the link drains at once).
-            idle = link.busy_until <= now and not (link.queue.items if fifo else link.queue)
+            idle = link.busy_until <= now and not link.queue
             if not idle:
                 self._service(link, now)
-            s = link.topics.get(topic) or self._stats(link, topic)
+            s = self._stats(link, topic)
             s.offered_msgs += 1
             s.offered_bytes += nbytes
             if blocked is not None and blocked(src, link.dst, now):
@@ -324,10 +325,8 @@ class Channel(object):
             if idle and fifo:
                 # An idle link with an empty FIFO starts the message now: what queueing it and
                 # serving the queue does, without the queue (the same draw, drops and times).
-                self._transmit(link, s, self.distance(src, link.dst), now, now, topic, payload, nbytes, False)
-                link.wake = None
-                if self._cuts and link.busy_until > now:
-                    self._busy.add(link.index)
+                self._transmit(link, s, self.distance(src, link.dst), now, now, topic, payload, nbytes)
+                self._book(link, now)
                 continue
             entry = (now, topic, payload, nbytes)
             dropped = link.queue.offer(entry)
@@ -376,8 +375,11 @@ class Channel(object):
             link.queue.pop()
             s = self._stats(link, topic)
             s.queued -= 1
-            self._transmit(link, s, dist, start, sent, topic, payload, nbytes, True)
-        # Book the link's next event: its head's start, and its airtime if it can be cut short.
+            self._transmit(link, s, dist, start, sent, topic, payload, nbytes)
+        self._book(link, now)
+
+    def _book(self, link, now):
+        """Book the link's next event: its head's start, and its airtime if it can be cut short."""
         if link.queue:
             t = max(link.queue.head()[0], link.busy_until)
             if t != link.wake:
@@ -388,16 +390,14 @@ class Channel(object):
         if self._cuts and link.busy_until > now:
             self._busy.add(link.index)
 
-    def _transmit(self, link, s, dist, start, sent, topic, payload, nbytes, check_blocked):
-        """Put one message on the air at ``start`` (or drop it: fault, range, loss).
-        ``check_blocked``: ask the fault schedule (not needed when the caller just did, at the
-        same time)."""
+    def _transmit(self, link, s, dist, start, sent, topic, payload, nbytes):
+        """Put one message on the air at ``start`` (or drop it: fault, range, loss)."""
         src, dst = link.src, link.dst
         # Unknown position (no odometry yet) counts as out of range.
         bps = self.model.bps(dist) if math.isfinite(dist) else 0.0
         # The draw is taken for every message, so the sequence per link stays aligned.
         draw = link.rng.random()
-        if check_blocked and self.blocked is not None and self.blocked(src, dst, start):
+        if self.blocked is not None and self.blocked(src, dst, start):
             s.drop(nbytes, 'fault')
             return
         if bps <= 0.0:

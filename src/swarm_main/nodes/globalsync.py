@@ -66,7 +66,7 @@ from swarm_main.channel import modem as modemmod
 from swarm_runtime.convert import point, stamp
 from swarm_runtime.nodeutil import agent_set, scenario_nodes
 from swarm_runtime.params import ParamError
-from swarm_main.channel.codec import Rejected, ros_bytes
+from swarm_main.channel.codec import Rejected
 from swarm_main.channel.wire import CODECS, Wire
 
 # The node that publishes out/<topic> in each agent: the channel waits at start-up for the
@@ -192,7 +192,7 @@ class GlobalSync(object):
             kind = nodes['base'] if a == base else nodes['robot']
             for t, cls in self.classes.items():
                 ctx.subscribe_raw('/%s/out/%s' % (a, t), cls, functools.partial(self.on_out, a, t),
-                                  queue_size=100, required=PUBLISHER_OF.get(t) in kind, with_bytes=True)
+                                  queue_size=100, required=PUBLISHER_OF.get(t) in kind)
         for r in robots:
             if r not in fixed:
                 ctx.subscribe('/%s/odom' % r, Odometry, functools.partial(self.on_odom, r), queue_size=1,
@@ -316,7 +316,7 @@ class GlobalSync(object):
     def on_depleted(self, msg):
         self.depleted = frozenset(a for a in msg.data.split(',') if a)
 
-    def on_out(self, src, topic, msg, nbytes, data=None):
+    def on_out(self, src, topic, msg, nbytes, data):
         if src in self.depleted:
             return
         if msg is None:   # untrusted input: count, warn, never crash
@@ -334,7 +334,7 @@ class GlobalSync(object):
             if msg is None:
                 return
         if self.forward_bytes:
-            self.core.offer(src, topic, data if data is not None else ros_bytes(msg), nbytes, now, key=topic)
+            self.core.offer(src, topic, data, nbytes, now, key=topic)
             return
         try:
             payload, nbytes = self.wire.send(topic, msg, src, nbytes, now)

@@ -150,7 +150,7 @@ class ModemBridge(object):
     def on_odom(self, msg):
         self.transport.send_ground_truth(point(msg.pose.pose.position))
 
-    def on_out(self, topic, msg, nbytes):
+    def on_out(self, topic, msg, nbytes, _data):
         if self.depleted:
             return
         if msg is None:

@@ -106,9 +106,6 @@ def serialize(msg):
     return buff.getvalue()
 
 
-WITH_BYTES = 'with_bytes'   # a raw subscription's mark: its callback gets the bytes too
-
-
 class Topic(object):
     __slots__ = ('name', 'subs', 'latched', 'publishers', 'types')
 
@@ -140,23 +137,21 @@ class Publisher(object):
                 header.frame_id = '0'
         buff = _BytesIO()
         msg.serialize(buff)
-        data = buff.getvalue()
-        cls = type(msg)
-        bus = self.bus
-        if bus.recorder is not None:
-            bus.recorder.write(self.topic.name, cls, data, bus.scheduler.now, self.callerid, self.latch)
-        # at this sim time, after every event already scheduled for it (Scheduler.at)
-        bus.scheduler.instant.append((bus.deliver, (self.topic, cls, data, self.latch)))
+        self._send(type(msg), buff.getvalue())
 
     def publish_serialized(self, data):
         """The message of ``data`` (this publisher's class, no header): recorded and delivered
         as those bytes, as publish would after serialising it."""
         if self.header:
             raise TypeError('publish_serialized: %s has a header' % self.msg_class._type)
+        self._send(self.msg_class, data)
+
+    def _send(self, cls, data):
         bus = self.bus
         if bus.recorder is not None:
-            bus.recorder.write(self.topic.name, self.msg_class, data, bus.scheduler.now, self.callerid, self.latch)
-        bus.scheduler.instant.append((bus.deliver, (self.topic, self.msg_class, data, self.latch)))
+            bus.recorder.write(self.topic.name, cls, data, bus.scheduler.now, self.callerid, self.latch)
+        # at this sim time, after every event already scheduled for it (Scheduler.at)
+        bus.scheduler.instant.append((bus.deliver, (self.topic, cls, data, self.latch)))
 
 
 class MutatedMessage(RuntimeError):
@@ -205,8 +200,7 @@ class Bus(object):
             if sub_class is not cls and sub_class._type != cls._type:
                 if raw:
                     self.current = ctx
-                    error = 'type %s, expected %s' % (cls._type, sub_class._type)
-                    callback(None, error, None) if raw is WITH_BYTES else callback(None, error)
+                    callback(None, 'type %s, expected %s' % (cls._type, sub_class._type), None)
                 elif (topic.name, ctx.full_name) not in self.type_warned:
                     # rospy refuses the connection: the subscriber never hears this publisher
                     self.type_warned.add((topic.name, ctx.full_name))
@@ -226,12 +220,10 @@ class Bus(object):
             elif msg is None:
                 msg = cls().deserialize(data)
             self.current = ctx
-            if not raw:
-                callback(msg)
-            elif raw is WITH_BYTES:
+            if raw:
                 callback(msg, len(data), data)
             else:
-                callback(msg, len(data))
+                callback(msg)
             if self.check_received:
                 self.check_unchanged(msg, data, topic, ctx)
 
@@ -322,8 +314,8 @@ class BatchContext(NodeContext):
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):
         self._subscribe(topic, msg_class, callback, False, required)
 
-    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True, with_bytes=False):
-        self._subscribe(topic, msg_class, callback, WITH_BYTES if with_bytes else True, required)
+    def subscribe_raw(self, topic, msg_class, callback, queue_size=100, required=True):
+        self._subscribe(topic, msg_class, callback, True, required)
 
     def service(self, name, srv_class, handler):
         self.bus.services[self.resolve(name)] = (self, srv_class, handler)

@@ -32,10 +32,9 @@ import threading
 import time
 
 TIMEOUT_STATUS = 3
-_running = set()            # the seed servers with a seed running (killed on Ctrl-C)
 _lock = threading.Lock()
 _local = threading.local()  # this thread's SeedServer
-_servers = set()            # every SeedServer of this process (closed by close_servers)
+_servers = set()            # every SeedServer of this process (killed on Ctrl-C, else closed)
 
 
 def materialise(task, root=None):
@@ -105,13 +104,7 @@ def run_isolated(task, wall_limit=1800.0):
         with open(os.path.join(tmp, 'task.pickle'), 'wb') as f:
             pickle.dump(task, f)
         log = os.path.join(tmp, 'stderr')
-        with _lock:
-            _running.add(server)
-        try:
-            code = server.run(os.path.join(tmp, 'task.pickle'), out, log, start + wall_limit)
-        finally:
-            with _lock:
-                _running.discard(server)
+        code = server.run(os.path.join(tmp, 'task.pickle'), out, log, start + wall_limit)
         if code is None:
             return _failed(task, TIMEOUT_STATUS, time.monotonic() - start, 'stopped at the wall limit of %.0f s'
                            % wall_limit, timeout=True)
@@ -221,19 +214,21 @@ def _failed(task, status, wall, why, timeout=False):
 
 def kill_all():
     """Stop every seed of this process and its server (the local engine on Ctrl-C)."""
-    with _lock:
-        servers = list(_running)
-    for s in servers:
+    for s in _take_servers():
         s.kill()
 
 
 def close_servers():
     """End every seed server of this process (the local engine's close)."""
+    for s in _take_servers():
+        s.close()
+
+
+def _take_servers():
     with _lock:
         servers = list(_servers)
         _servers.clear()
-    for s in servers:
-        s.close()
+    return servers
 
 
 def preload():

@@ -186,8 +186,8 @@ def test_subscribers_get_the_message_as_the_wire_gives_it():
     class Sub(object):
         def __init__(self, ctx):
             ctx.subscribe('/f', Float32, lambda m: heard.append(m.data))
-            ctx.subscribe_raw('/f', Float32, lambda m, n: heard.append(n))
-            ctx.subscribe_raw('/f', Int32, lambda m, err: heard.append((m, err)))
+            ctx.subscribe_raw('/f', Float32, lambda m, n, _data: heard.append(n))
+            ctx.subscribe_raw('/f', Int32, lambda m, err, _data: heard.append((m, err)))
     run({'p': Pub, 's': Sub}, [('', 'p'), ('', 's')])
     assert heard[0] != 0.1 and abs(heard[0] - 0.1) < 1e-7     # float32 on the wire
     assert heard[1] == 4
@@ -205,8 +205,8 @@ def test_forwarded_bytes_reach_subscribers_and_the_bag_as_a_publish_of_them(tmp_
     class Sub(object):
         def __init__(self, ctx):
             ctx.subscribe('/s', String, lambda m: heard.append(m.data))
-            ctx.subscribe_raw('/s', String, lambda m, n, raw: heard.append((n, raw)), with_bytes=True)
-            ctx.subscribe_raw('/s', Int32, lambda m, err, raw: heard.append((m, err, raw)), with_bytes=True)
+            ctx.subscribe_raw('/s', String, lambda m, n, raw: heard.append((n, raw)))
+            ctx.subscribe_raw('/s', Int32, lambda m, err, raw: heard.append((m, err, raw)))
     bag = str(tmp_path / 'f.bag')
     run({'f': Fwd, 's': Sub}, [('', 'f'), ('', 's')], bag=bag)
     assert heard == ['abcd', (8, data), (None, 'type std_msgs/String, expected std_msgs/Int32', None)]

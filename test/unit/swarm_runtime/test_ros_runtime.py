@@ -80,7 +80,7 @@ def test_raw_subscription_checks_the_type_and_reports_the_size():
     import io
     from adaptive_autonomy.msg import StateRelay
     got = []
-    raw = wiring._Raw(StateRelay, lambda msg, n: got.append((msg, n)))
+    raw = wiring._Raw(StateRelay, lambda msg, n, _data: got.append((msg, n)))
     msg = StateRelay(sender='robot1', id='robot1', battery=90, task=3)
     buf = io.BytesIO()
     msg.serialize(buf)
@@ -92,11 +92,11 @@ def test_raw_subscription_checks_the_type_and_reports_the_size():
     assert got[-1][0] is None
 
 
-def test_raw_subscription_with_bytes_and_a_forwarding_publisher():
+def test_raw_subscription_hands_the_bytes_and_a_forwarding_publisher():
     import io
     from adaptive_autonomy.msg import StateRelay
     got, sent = [], []
-    raw = wiring._Raw(StateRelay, lambda *args: got.append(args), with_bytes=True)
+    raw = wiring._Raw(StateRelay, lambda *args: got.append(args))
     msg = StateRelay(sender='robot1', id='robot1', battery=90, task=3)
     buf = io.BytesIO()
     msg.serialize(buf)
