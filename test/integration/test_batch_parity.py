@@ -1,11 +1,16 @@
 """Parity of the two runtimes: the small mission on Test 1, once live (scripts/run_scenario, one
 process per node, speed 5, niced) and once in batch. Both are verified, the same tasks are
-completed, and each agent's PageRank, averaged from 30 s sim to the end of the shorter run, is
-within PAGERANK_TOL of the other runtime's. Why a tolerance at all: live sim time moves in
-0.05 s clock steps and every node's timers start when its process happens to come up, so the
-two runs send their trust tables at other instants; measured: at most 5.4 % apart (robot3),
-the others 1-3 %, and 10.3 % (robot1) once with the machine overloaded (load ~30), hence 15 %.
-A runtime that lost trust traffic would sit near the floor (1-d)/N = 0.0375, far outside it.
+completed, and the agents' PageRanks, each averaged from 30 s sim to the end of the shorter run,
+agree in two ways:
+  * their sum (how far the distributed PageRank has converged from the floor) within SUM_TOL;
+  * each agent's own mean within AGENT_TOL.
+Why two tolerances: Test 1 loses nothing, so batch gives the same numbers for every seed, but live
+sim time moves in 0.05 s clock steps and every node's timers start when its process happens to
+come up, so state syncs arrive at other instants, the trust values differ and the PageRank mass is
+shared out differently between the agents. Measured over 13 live runs (4 of them with two CPU hogs
+beside them) against batch: the sum within 0.6 %, each agent at most 13.1 % apart, and 15.1 %
+(robot1) once in a CI run. A runtime that lost one agent's trust traffic would put it near the floor
+(1-d)/N = 0.0375 (84 % below), one that lost all of it the sum near 0.15.
 Needs the built workspace; about a minute of wall time."""
 import os
 import subprocess
@@ -15,7 +20,8 @@ import rosbag
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), '..', '..'))
 SMALL = os.path.join(REPO, 'config', 'missions', 'small.yaml')
 ARGS = ['channel:=test1', 'agents:=3', 'seed:=0', 'mission:=%s' % SMALL, 'time_limit:=600', 'duration:=0']
-PAGERANK_TOL = 0.15
+SUM_TOL = 0.02
+AGENT_TOL = 0.25
 
 
 def run(command, bag, timeout):
@@ -52,14 +58,19 @@ def test_live_and_batch_agree_on_the_small_mission(tmp_path):
 
 
 def assert_pageranks_agree(live_bag, batch_bag):
-    """Every agent's mean PageRank from 30 s to the end agrees within PAGERANK_TOL."""
+    """The agents' mean PageRanks from 30 s to the end: their sums within SUM_TOL, each agent's
+    within AGENT_TOL."""
     a, b = pageranks(live_bag), pageranks(batch_bag)
     assert sorted(a) == sorted(b) == ['BASE', 'robot1', 'robot2', 'robot3']
     end = min(max(t for t, _ in a['BASE']), max(t for t, _ in b['BASE']))
     assert end > 40.0
+    means = {}
     for agent in sorted(a):
         x = [v for t, v in a[agent] if 30.0 <= t <= end]
         y = [v for t, v in b[agent] if 30.0 <= t <= end]
         assert len(x) > 5 and len(y) > 5
-        mean_live, mean_batch = sum(x) / len(x), sum(y) / len(y)
-        assert abs(mean_live - mean_batch) / mean_batch < PAGERANK_TOL, (agent, mean_live, mean_batch)
+        means[agent] = (sum(x) / len(x), sum(y) / len(y))
+    sum_live, sum_batch = (sum(m[i] for m in means.values()) for i in (0, 1))
+    assert abs(sum_live - sum_batch) / sum_batch < SUM_TOL, ('sum', sum_live, sum_batch)
+    for agent, (mean_live, mean_batch) in sorted(means.items()):
+        assert abs(mean_live - mean_batch) / mean_batch < AGENT_TOL, (agent, mean_live, mean_batch)
