@@ -4,6 +4,8 @@ Each check returns (ok, reason): reason is '' when ok, otherwise a short fixed s
 can count drops by (nodeutil.DropCounter) without echoing attacker-controlled text. The checks
 never raise on bad content.
 """
+import math
+
 from swarm_runtime import checks
 
 # Reasons, kept as constants so that nodes and tests agree on the spelling. The number reasons
@@ -18,6 +20,7 @@ NOT_A_NUMBER = checks.NOT_A_NUMBER
 NON_FINITE = checks.NON_FINITE
 NEGATIVE = checks.NEGATIVE
 IN_FUTURE = 'stamp in the future'
+_INF = math.inf
 
 
 def _check_common(sender, pairs, known_agents, max_len):
@@ -42,6 +45,8 @@ def _check_common(sender, pairs, known_agents, max_len):
 
 def _number_reason(value):
     """'' for a finite number >= 0, else the reason it is not one."""
+    if type(value) is float and 0.0 <= value < _INF:   # every value of a received message
+        return ''
     return checks.reason_of(checks.nonnegative, value)
 
 

@@ -5,6 +5,7 @@ from geometry_msgs.msg import Point, PointStamped, PoseStamped
 from adaptive_autonomy.msg import IdStamp, IdStampArray, StateRelay
 from swarm_main.state_sync import State
 from swarm_runtime.convert import point, stamp
+from swarm_runtime.rosbytes import RELAY_TAIL, STAMP, U32, string
 
 
 def state_record(msg):
@@ -19,6 +20,14 @@ def state_msg(state):
                       pos=Point(*state.pos), destination=Point(*state.destination), task=state.task)
 
 
+def state_bytes(state):
+    """state_sync.State -> the bytes genpy serialises ``state_msg(state)`` to, written directly
+    (state sync publishes one per state on every tick)."""
+    t = stamp(state.stamp)
+    return b''.join((string(state.sender), string(state.id),
+                     RELAY_TAIL.pack(t.secs, t.nsecs, state.battery, *state.pos, *state.destination, state.task)))
+
+
 def stamp_pairs(msg):
     """IdStampArray.msg -> [(id, seconds)] in message order."""
     return [(e.id, e.stamp.to_sec()) for e in msg.data]
@@ -28,6 +37,17 @@ def stamp_array(sender, seconds, stamps):
     """{id: seconds} -> IdStampArray.msg from ``sender`` stamped ``seconds``, sorted by id."""
     return IdStampArray(sender=sender, stamp=stamp(seconds),
                         data=[IdStamp(id=a, stamp=stamp(t)) for a, t in sorted(stamps.items())])
+
+
+def stamp_array_bytes(sender, seconds, stamps):
+    """The bytes genpy serialises ``stamp_array(sender, seconds, stamps)`` to, written directly."""
+    t = stamp(seconds)
+    parts = [string(sender), STAMP.pack(t.secs, t.nsecs), U32.pack(len(stamps))]
+    for agent, seconds in sorted(stamps.items()):
+        t = stamp(seconds)
+        parts.append(string(agent))
+        parts.append(STAMP.pack(t.secs, t.nsecs))
+    return b''.join(parts)
 
 
 def point_stamped(position, seconds, frame='odom'):

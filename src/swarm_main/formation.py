@@ -8,22 +8,36 @@ Neighbours farther than `max_range` (if given) are ignored, and so is a neighbou
 own position (no direction to push along). The goal is the robot's position plus the summed force
 clamped to length `max_step` (direction kept), so one goal update never moves the robot far.
 """
-import numpy as np
+import math
 
 from swarm_runtime.params import check
 
 
+def _norm(v):
+    # sqrt of the squares summed left to right: what numpy.linalg.norm gives for a short vector,
+    # bit for bit (test_formation checks it), at a tenth of the cost of small numpy arrays
+    total = 0.0
+    for c in v:
+        total += c * c
+    return math.sqrt(total)
+
+
 def formation_force(own_pos, neighbour_positions, d0, gain, max_range=None):
-    """Summed cubic potential-field force on the robot at `own_pos`, as a numpy vector."""
-    own = np.asarray(own_pos, dtype=float)
-    force = np.zeros_like(own)
+    """Summed cubic potential-field force on the robot at `own_pos`, as a tuple."""
+    own = [float(c) for c in own_pos]
+    force = [0.0] * len(own)
     for neighbour in neighbour_positions:
-        offset = np.asarray(neighbour, dtype=float) - own
-        distance = float(np.linalg.norm(offset))
+        if len(neighbour) != len(own):
+            raise ValueError('formation_force: neighbour %r has not the %d coordinates of %r'
+                             % (neighbour, len(own), own_pos))
+        offset = [float(n) - o for n, o in zip(neighbour, own)]
+        distance = _norm(offset)
         if distance == 0.0 or (max_range is not None and distance > max_range):
             continue
-        force += gain * (distance - d0) ** 3 * (offset / distance)
-    return force
+        pull = gain * (distance - d0) ** 3
+        for i, c in enumerate(offset):
+            force[i] += pull * (c / distance)
+    return tuple(force)
 
 
 def formation_goal(own_pos, neighbour_positions, d0, gain, max_step, max_range=None):
@@ -34,8 +48,8 @@ def formation_goal(own_pos, neighbour_positions, d0, gain, max_step, max_range=N
     if max_range is not None:
         max_range = check('max_range', max_range, float, low=0.0, low_open=True, allow_inf=True)
     force = formation_force(own_pos, neighbour_positions, d0, gain, max_range)
-    length = float(np.linalg.norm(force))
+    length = _norm(force)
     if length > max_step:
-        force *= max_step / length
-    return tuple(float(v) for v in np.asarray(own_pos, dtype=float) + force)
-
+        scale = max_step / length
+        force = [c * scale for c in force]
+    return tuple(float(p) + c for p, c in zip(own_pos, force))

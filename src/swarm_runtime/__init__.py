@@ -10,7 +10,8 @@ The layer map, bottom up. A module imports only modules of its own layer or the 
    checks of untrusted values: finite number, uint32, id, stamp; ``Rejected``), ``options`` (the
    faithful and improved modes), ``launch_args`` (the scenario's launch arguments), ``roster``
    (agent names), ``nodeutil`` (drop counters and scenario look-ups for node classes), ``convert``
-   (time stamps and points, the helpers every package's conversions share).
+   (time stamps and points, the helpers every package's conversions share), ``rosbytes`` (pieces
+   of the ROS serialisation for the nodes that write their messages' bytes directly).
 1. **pagerank_trust**: trust rewards, trust tables, PageRank, battery trust; their node classes.
 2. **swarm_main**: state synchronisation, swarm-follow, the acoustic channel and wire format
    (``swarm_main.channel``), the simulated world (``swarm_main.world``), the view; their node classes.
@@ -25,7 +26,8 @@ The layer map, bottom up. A module imports only modules of its own layer or the 
 # its longest matching prefix.
 LAYERS = (
     (0, ('swarm_runtime.contract', 'swarm_runtime.params', 'swarm_runtime.checks', 'swarm_runtime.options',
-         'swarm_runtime.launch_args', 'swarm_runtime.roster', 'swarm_runtime.nodeutil', 'swarm_runtime.convert')),
+         'swarm_runtime.launch_args', 'swarm_runtime.roster', 'swarm_runtime.nodeutil', 'swarm_runtime.convert',
+         'swarm_runtime.rosbytes')),
     (1, ('pagerank_trust',)),
     (2, ('swarm_main',)),
     (3, ('task_allocation',)),

@@ -112,8 +112,9 @@ class NodeContext(object):
     # -- topics and services --------------------------------------------------------------
     def publisher(self, topic, msg_class, latch=False, queue_size=10):
         """An object with ``publish(msg)`` and ``publish_serialized(data)``: a message of
-        ``msg_class`` (without a header) given as the bytes it serialises to, as a channel
-        forwards what it received; a runtime may deliver those bytes without re-serialising."""
+        ``msg_class`` given as the bytes it serialises to, as a channel forwards what it
+        received; a runtime may deliver those bytes without re-serialising. A header's seq in
+        ``data`` is the publisher's to set, as publish sets it."""
         raise NotImplementedError
 
     def subscribe(self, topic, msg_class, callback, queue_size=10, required=True):

@@ -26,8 +26,10 @@ on sim time and reads only node state, so a batch run stays deterministic and no
 differently with diagnostics on.
 """
 import math
+import struct
 
 from swarm_runtime.nodeutil import DropCounter
+from swarm_runtime.rosbytes import U32, string
 
 OK, WARN, ERROR = 0, 1, 2     # diagnostic_msgs/DiagnosticStatus levels
 TOPIC = '/diagnostics'
@@ -98,6 +100,21 @@ class NodeHealth(object):
                 'values': values}
 
 
+_HEADER_ONE_STATUS = struct.Struct('<3I4xIb')   # seq 0, stamp, frame_id '', 1 status, its level
+
+
+def report_bytes(report, secs, nsecs):
+    """A report as the serialised diagnostic_msgs/DiagnosticArray of one DiagnosticStatus,
+    header.seq 0 (the publisher sets it): what genpy makes of the message, written directly
+    (every node publishes one each period)."""
+    parts = [_HEADER_ONE_STATUS.pack(0, secs, nsecs, 1, report['level']), string(report['name']),
+             string(report['message']), string(report['hardware_id']), U32.pack(len(report['values']))]
+    for key, value in report['values']:
+        parts.append(string(key))
+        parts.append(string(value))
+    return b''.join(parts)
+
+
 def from_other_agents(topic):
     """True for a resolved topic that carries other agents' messages (``/<agent>/in/<t>``)."""
     return '/in/' in topic
@@ -141,17 +158,12 @@ def start(ctx, node):
     health.contact_timeout = ctx.param(PARAMS + '/contact_timeout', low=0.0, low_open=True)
     if period == 0.0:
         return False
-    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    from diagnostic_msgs.msg import DiagnosticArray
     from swarm_runtime.convert import stamp
     pub = ctx.publisher(TOPIC, DiagnosticArray, queue_size=10)
 
     def on_timer(now):
-        r = health.report(node, now)
-        status = DiagnosticStatus(level=r['level'], name=r['name'], message=r['message'],
-                                  hardware_id=r['hardware_id'],
-                                  values=[KeyValue(key=k, value=v) for k, v in r['values']])
-        out = DiagnosticArray(status=[status])
-        out.header.stamp = stamp(now)
-        pub.publish(out)
+        t = stamp(now)
+        pub.publish_serialized(report_bytes(health.report(node, now), t.secs, t.nsecs))
     ctx.timer(period, on_timer)
     return True

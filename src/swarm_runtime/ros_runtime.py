@@ -34,6 +34,7 @@ each other), on wall time (sim time has not started), and gives up loudly after
 """
 import functools
 import os
+import struct
 import sys
 import threading
 import time
@@ -47,6 +48,8 @@ from swarm_runtime import diagnostics
 from swarm_runtime import node_table
 from swarm_runtime.params import ParamError
 from swarm_runtime.contract import MISSING, NodeContext, ServiceUnavailable, config_keys, unread_params
+
+_SEQ = struct.Struct('<I')
 
 
 class Wiring(object):
@@ -138,6 +141,28 @@ class _Raw(object):
         return self.callback(msg, len(raw._buff), bytes(raw._buff))
 
 
+class _Seq(object):
+    __slots__ = ('seq', 'frame_id')
+
+    def __init__(self):
+        self.seq, self.frame_id = 0, ''
+
+
+class _HeaderBytes(rospy.AnyMsg):
+    """The bytes of a message with a header: rospy.msg.serialize_message sets ``header.seq``
+    (and reads frame_id) before it calls serialize, which writes that seq over the first 4."""
+    _has_header = True
+    __slots__ = ['header']
+
+    def __init__(self):
+        rospy.AnyMsg.__init__(self)
+        self.header = _Seq()
+
+    def serialize(self, buff):
+        buff.write(_SEQ.pack(self.header.seq))
+        buff.write(memoryview(self._buff)[4:])
+
+
 class _Publisher(object):
     """A node class's publisher, in either layout: a publish that races the process's end (the
     topic closed under a timer or callback already running, e.g. when roslaunch stops the nodes)
@@ -147,8 +172,11 @@ class _Publisher(object):
         self.pub = pub
 
     def publish_serialized(self, data):
-        """rospy serialises what it sends: the message of ``data`` goes out as publish's."""
-        self.publish(self.pub.data_class().deserialize(data))
+        """The bytes go out as they are, in a rospy.AnyMsg (rospy's way to forward a message
+        without (de)serialising it); rospy sets a header's seq in them as in any message."""
+        msg = _HeaderBytes() if self.pub.data_class._has_header else rospy.AnyMsg()
+        msg._buff = data
+        self.publish(msg)
 
     def publish(self, msg):
         try:

@@ -51,12 +51,13 @@ Wire format (swarm_main.channel.wire): ~codec (ros | compact | ltcodecs: WHOI's 
 import functools
 import importlib
 import os
+import struct
 
 import yaml
 from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
-from adaptive_autonomy.msg import ChannelStats, FaultEvent, LinkStats, ModemLinkStats, ModemStats
+from adaptive_autonomy.msg import ChannelStats, FaultEvent, ModemLinkStats, ModemStats
 from swarm_main.world import adversary as adv
 from swarm_main.channel import auth as authmod
 from swarm_main.channel import origin as originmod
@@ -64,6 +65,7 @@ from swarm_main.world import fault_file
 from swarm_main.channel.core import ChannelCore, fixed_positions
 from swarm_main.channel import modem as modemmod
 from swarm_runtime.convert import point, stamp
+from swarm_runtime.rosbytes import string
 from swarm_runtime.nodeutil import agent_set, scenario_nodes
 from swarm_runtime.params import ParamError
 from swarm_main.channel.codec import Rejected
@@ -87,11 +89,30 @@ def message_class(type_name):
         return None
 
 
-def channel_stats(channel, distance, now, malformed, stats_sent=None):
-    """The ChannelStats message of ``channel`` (model.Channel or modem.ModemChannel) at ``now``;
-    ``stats_sent``: None = every entry, else {key: counters last published} (changed entries
-    only, updated here). Shared with the channel server."""
-    out = ChannelStats(stamp=stamp(now), malformed=malformed)
+# adaptive_autonomy/ChannelStats as genpy serialises it, written directly: once a second it
+# carries every (link, topic) entry, and building LinkStats objects to serialise them cost a
+# twentieth of a 3-AUV run.
+_STAMP_COUNT = struct.Struct('<3I')
+_LINK_NUMBERS = struct.Struct('<15QI4f')
+_UINT64 = struct.Struct('<Q')
+
+
+_LINK_NAMES = {}   # (src, dst, topic) -> its three strings as a LinkStats entry starts
+
+
+def _link_names(key):
+    out = _LINK_NAMES.get(key)
+    if out is None:
+        out = _LINK_NAMES[key] = b''.join(string(k) for k in key)
+    return out
+
+
+def channel_stats_bytes(channel, distance, now, malformed, stats_sent=None):
+    """The serialised ChannelStats message of ``channel`` (model.Channel or modem.ModemChannel)
+    at ``now``; ``stats_sent``: None = every entry, else {key: counters last published}
+    (changed entries only, updated here)."""
+    parts = [None]
+    bps = channel.model.bps
     for key, s in sorted(channel.stats.items()):
         if stats_sent is not None:
             # Every event moves one of these (offer, start, drop, delivery).
@@ -99,24 +120,22 @@ def channel_stats(channel, distance, now, malformed, stats_sent=None):
             if stats_sent.get(key) == mark:
                 continue
             stats_sent[key] = mark
-        src, dst, topic = key
-        dist = distance(src, dst)
-        # LinkStats() and attribute stores: genpy's keyword constructor checks every name
-        # against every field, for thousands of links a second in a large swarm
-        ln = LinkStats()
-        ln.src, ln.dst, ln.topic = src, dst, topic
-        ln.offered_msgs, ln.offered_bytes = s.offered_msgs, s.offered_bytes
-        ln.delivered_msgs, ln.delivered_bytes = s.delivered_msgs, s.delivered_bytes
-        ln.dropped_msgs, ln.dropped_bytes = s.dropped_msgs, s.dropped_bytes
-        ln.dropped_loss, ln.dropped_range, ln.dropped_queue = s.dropped_loss, s.dropped_range, s.dropped_queue
-        ln.dropped_fault = s.dropped_fault
-        ln.dropped_bad_tag, ln.dropped_unknown_sender = s.dropped_bad_tag, s.dropped_unknown_sender
-        ln.dropped_replay, ln.dropped_sender_mismatch = s.dropped_replay, s.dropped_sender_mismatch
-        ln.dropped_undecodable = s.dropped_undecodable
-        ln.queue_length, ln.mean_latency, ln.max_latency = s.queued, s.mean_latency, s.latency_max
-        ln.distance, ln.bps = dist, channel.model.bps(dist)
-        out.links.append(ln)
-    return out
+        dist = distance(key[0], key[1])
+        parts.append(_link_names(key))
+        parts.append(_LINK_NUMBERS.pack(
+            s.offered_msgs, s.offered_bytes, s.delivered_msgs, s.delivered_bytes, s.dropped_msgs, s.dropped_bytes,
+            s.dropped_loss, s.dropped_range, s.dropped_queue, s.dropped_fault, s.dropped_bad_tag,
+            s.dropped_unknown_sender, s.dropped_replay, s.dropped_sender_mismatch, s.dropped_undecodable,
+            s.queued, s.mean_latency, s.latency_max, dist, bps(dist)))
+    t = stamp(now)
+    parts[0] = _STAMP_COUNT.pack(t.secs, t.nsecs, (len(parts) - 1) // 2)
+    parts.append(_UINT64.pack(malformed))
+    return b''.join(parts)
+
+
+def channel_stats(channel, distance, now, malformed, stats_sent=None):
+    """channel_stats_bytes as a ChannelStats message (for a rospy publisher)."""
+    return ChannelStats().deserialize(channel_stats_bytes(channel, distance, now, malformed, stats_sent))
 
 
 def modem_stats(channel, distance, now):
@@ -374,8 +393,8 @@ class GlobalSync(object):
                 self.pubs[(d.dst, d.topic)].publish(d.payload)
 
     def on_stats(self, now):
-        out = channel_stats(self.channel, self.distance, now, self.malformed, self.stats_sent)
-        self.stats_pub.publish(out)
+        self.stats_pub.publish_serialized(channel_stats_bytes(self.channel, self.distance, now, self.malformed,
+                                                              self.stats_sent))
         if self.modem:
             self.modem_pub.publish(self.modem_stats(now))
         if self.wire_pub is not None:

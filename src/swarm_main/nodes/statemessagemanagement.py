@@ -16,7 +16,7 @@ Parameters (config/state_sync.yaml): ~send_rate, ~statestamp_rate, ~states_rate 
 """
 from adaptive_autonomy.msg import IdStampArray, IdVal, StateRelay
 from pagerank_trust.validation import validate_stamps
-from swarm_main.convert import stamp_array, stamp_pairs, state_msg, state_record
+from swarm_main.convert import stamp_array_bytes, stamp_pairs, state_bytes, state_record
 from swarm_runtime.nodeutil import DropCounter, agent_set, scenario_nodes
 from swarm_runtime.options import option
 from swarm_main.state_sync import StateTable, validate_state
@@ -76,13 +76,13 @@ class StateMessageManagement(object):
     def send_state(self, now):
         state = self.table.next_outgoing(now)
         if state is not None:
-            self.out_state.publish(state_msg(state))
+            self.out_state.publish_serialized(state_bytes(state))
 
     def send_stamps(self, now):
         stamps = self.table.stamps()
         if stamps:
-            self.out_stamps.publish(stamp_array(self.agent, now, stamps))
+            self.out_stamps.publish_serialized(stamp_array_bytes(self.agent, now, stamps))
 
     def publish_states(self, _now):
         for state in (self.table.changed_states() if self.changed_only else self.table.states()):
-            self.states_pub.publish(state_msg(state))
+            self.states_pub.publish_serialized(state_bytes(state))

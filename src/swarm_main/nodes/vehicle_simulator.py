@@ -29,6 +29,7 @@ Energy model (config/energy.yaml ~energy_model, off = the thesis's percentage dr
 """
 import functools
 import math
+import struct
 
 import yaml
 from geometry_msgs.msg import PoseStamped
@@ -40,6 +41,7 @@ from adaptive_autonomy.msg import ChannelStats, ModemStats
 from swarm_runtime.roster import check_known
 from swarm_main.world import fault_file
 from swarm_runtime.convert import stamp
+from swarm_runtime.rosbytes import string
 from swarm_main.world import energy
 from swarm_main.world.kinematics import Vehicle, quaternion_from_yaw_pitch
 from swarm_runtime.options import option
@@ -60,6 +62,26 @@ def odometry(v, seconds):
     q.x, q.y, q.z, q.w = quaternion_from_yaw_pitch(*v.heading())
     msg.twist.twist.linear.x = v.speed   # body frame: the vehicle moves along its x axis
     return msg
+
+
+# nav_msgs/Odometry as genpy serialises odometry()'s message: header (seq 0: the publisher sets
+# it, stamp, 'odom'), 'base_link', pose, a zero covariance, twist, a zero covariance. Building
+# and serialising the message costs ~17 us, these bytes ~2 (the simulator's most frequent topic).
+_ODOM_STAMP = struct.Struct('<4x2I')
+_ODOM_FRAMES = string('odom') + string('base_link')
+_ODOM_POSE = struct.Struct('<7d')
+_ODOM_TWIST = struct.Struct('<6d')
+_ZERO_COVARIANCE = bytes(36 * 8)
+
+
+def odometry_bytes(v, seconds):
+    """The bytes of ``odometry(v, seconds)`` with header.seq 0 (for publish_serialized)."""
+    t = stamp(seconds)
+    x, y, z = v.position
+    q = quaternion_from_yaw_pitch(*v.heading())
+    return b''.join((_ODOM_STAMP.pack(t.secs, t.nsecs), _ODOM_FRAMES,
+                     _ODOM_POSE.pack(x, y, z, q[0], q[1], q[2], q[3]), _ZERO_COVARIANCE,
+                     _ODOM_TWIST.pack(v.speed, 0.0, 0.0, 0.0, 0.0, 0.0), _ZERO_COVARIANCE))
 
 
 class VehicleSimulator(object):
@@ -161,7 +183,7 @@ class VehicleSimulator(object):
                     self.drain(r, v, dt, moved, now)
             elif self.fleet is not None:
                 self.drain(r, v, dt, 0.0, now)   # a lost robot still draws its hotel load
-            self.odom_pubs[r].publish(odometry(v, now))
+            self.odom_pubs[r].publish_serialized(odometry_bytes(v, now))
 
     def drain(self, robot, vehicle, dt, moved, now):
         if not self.fleet.step(robot, dt, moved / dt if dt > 0 else 0.0, vehicle.position, now):

@@ -15,9 +15,9 @@ What is exact here and only approximate in the rospy runtime:
   nodes built after it, as a latched or connected-later topic does in ROS. Messages travel
   serialised: each subscriber gets the message as the wire would give it (float32 fields
   rounded, ``header.seq`` set per publisher from 1, as rospy does), deserialised once per
-  publish and shared (with ``Bus.RECEIVED_CACHE``, also with later publishes of the same bytes;
-  a callback must not modify a message it received: ``Bus(check_received=True)`` fails a run
-  that does).
+  publish (swarm_runtime.batch.decoders for the relayed thesis messages) and shared (with
+  ``Bus.RECEIVED_CACHE``, also with later publishes of the same bytes; a callback must not
+  modify a message it received: ``Bus(check_received=True)`` fails a run that does).
 * A service call is a direct call of the server's handler (request and response are sent
   through their serialisation too); no server means ServiceUnavailable at once.
 * ``shutdown(code)`` of any node ends the run after the current event; then every node's
@@ -27,13 +27,16 @@ Nothing here reads the wall clock: the recorded bag depends only on the run's ar
 """
 import heapq
 import io
+import os
+import struct
+import sys
 from collections import deque
 
-_BytesIO = io.BytesIO
-import os
-import sys
-
+from swarm_runtime.batch.decoders import DECODERS as _DECODERS
 from swarm_runtime.contract import NodeContext, ServiceUnavailable
+
+_BytesIO = io.BytesIO
+_SEQ = struct.Struct('<I')
 
 # rosgraph_msgs/Log levels
 DEBUG, INFO, WARN, ERROR, FATAL = 1, 2, 4, 8, 16
@@ -100,6 +103,12 @@ class Scheduler(object):
             fn(*args)
 
 
+def decode(cls, data):
+    """The message of ``data``: swarm_runtime.batch.decoders for the types it has, else genpy."""
+    fast = _DECODERS.get(cls)
+    return cls().deserialize(data) if fast is None else fast(data)
+
+
 def serialize(msg):
     buff = _BytesIO()
     msg.serialize(buff)
@@ -140,10 +149,12 @@ class Publisher(object):
         self._send(type(msg), buff.getvalue())
 
     def publish_serialized(self, data):
-        """The message of ``data`` (this publisher's class, no header): recorded and delivered
-        as those bytes, as publish would after serialising it."""
+        """The message of ``data`` (this publisher's class): recorded and delivered as those
+        bytes, as publish would after serialising it; a header's seq (its first 4 bytes) is
+        set as publish sets it."""
         if self.header:
-            raise TypeError('publish_serialized: %s has a header' % self.msg_class._type)
+            self.seq += 1
+            data = _SEQ.pack(self.seq) + data[4:]
         self._send(self.msg_class, data)
 
     def _send(self, cls, data):
@@ -213,12 +224,12 @@ class Bus(object):
                     if len(self.received) >= self.RECEIVED_CACHE or self.received_bytes >= self.RECEIVED_CACHE_BYTES:
                         self.received.clear()
                         self.received_bytes = 0
-                    msg = self.received[(cls, data)] = cls().deserialize(data)
+                    msg = self.received[(cls, data)] = decode(cls, data)
                     self.received_bytes += len(data)
                 elif self.check_received:
                     self.check_unchanged(msg, data, topic, None)
             elif msg is None:
-                msg = cls().deserialize(data)
+                msg = decode(cls, data)
             self.current = ctx
             if raw:
                 callback(msg, len(data), data)

@@ -39,7 +39,7 @@ def test_pair_forces_are_opposite():
     a, b = (0, 0, 0), (2, 1, 0)
     fa = formation_force(a, [b], D0, 1.0)
     fb = formation_force(b, [a], D0, 1.0)
-    assert fa == pytest.approx(-fb)
+    assert fa == pytest.approx(tuple(-f for f in fb))
 
 
 def test_max_range_ignores_far_neighbours():
@@ -69,3 +69,39 @@ def test_bad_parameters():
         formation_goal((0, 0, 0), [], 1.0, 1.0, 0.0)
     with pytest.raises(ParamError, match='gain'):
         formation_goal((0, 0, 0), [], 1.0, -1.0, 1.0)
+
+
+def numpy_goal(own_pos, neighbour_positions, d0, gain, max_step, max_range=None):
+    """The reference: the field computed with numpy vectors, as the package did before."""
+    import numpy as np
+    own = np.asarray(own_pos, dtype=float)
+    force = np.zeros_like(own)
+    for neighbour in neighbour_positions:
+        offset = np.asarray(neighbour, dtype=float) - own
+        distance = float(np.linalg.norm(offset))
+        if distance == 0.0 or (max_range is not None and distance > max_range):
+            continue
+        force += gain * (distance - d0) ** 3 * (offset / distance)
+    length = float(np.linalg.norm(force))
+    if length > max_step:
+        force *= max_step / length
+    return tuple(float(v) for v in own + force)
+
+
+def test_the_same_goal_as_numpy_to_the_last_bit():
+    # Runs are compared bit for bit across versions: the float arithmetic must not change.
+    import random
+    rng = random.Random(7)
+    for _ in range(3000):
+        scale = 10 ** rng.uniform(-2, 3)
+        own = tuple(rng.uniform(-scale, scale) for _ in range(3))
+        others = [tuple(rng.uniform(-scale, scale) for _ in range(3)) for _ in range(rng.randint(0, 12))]
+        d0, gain, step = rng.uniform(0.5, 30), rng.uniform(0, 0.2), rng.uniform(0.1, 5)
+        max_range = rng.choice([None, rng.uniform(1, 2 * scale)])
+        assert formation_goal(own, others, d0, gain, step, max_range) == numpy_goal(own, others, d0, gain, step,
+                                                                                   max_range)
+
+
+def test_a_neighbour_with_other_coordinates_is_an_error():
+    with pytest.raises(ValueError, match='has not the 3 coordinates'):
+        formation_force((0, 0, 0), [(1, 2)], D0, 1.0)

@@ -85,6 +85,22 @@ def test_vehicle_simulator_drives_to_the_goal_at_max_speed():
     assert ctx.published('/robot1/battery')[-1].data == round(node.vehicles['robot1'].battery)
 
 
+def test_odometry_bytes_are_the_odometry_message_as_genpy_serialises_it():
+    import io
+    import random
+    from swarm_main.nodes.vehicle_simulator import odometry, odometry_bytes
+    from swarm_main.world.kinematics import Vehicle
+    rng = random.Random(3)
+    for _ in range(300):
+        v = Vehicle((rng.uniform(-1e4, 1e4), rng.uniform(-1e4, 1e4), rng.uniform(-500, 0)), rng.uniform(0.1, 3.0))
+        v.set_goal((rng.uniform(-1e4, 1e4), rng.uniform(-1e4, 1e4), rng.uniform(-500, 0)))
+        v.step(rng.uniform(0.0, 2.0))
+        seconds = rng.choice([0.0, 7.5, rng.uniform(0, 1e5), 1e9 + 0.1])
+        out = io.BytesIO()
+        odometry(v, seconds).serialize(out)
+        assert odometry_bytes(v, seconds) == out.getvalue()
+
+
 def test_vehicle_simulator_on_a_vehicles_own_master_simulates_only_its_robot():
     ctx, node = make('vehicle_simulator', private={'robots': ['robot2']}, robots=3)
     ctx.advance(1.0)

@@ -94,3 +94,43 @@ def test_the_faithful_channel_queues_and_forwards_the_senders_bytes():
 def test_an_authenticated_channel_checks_each_frame_instead():
     ctx, node = make('globalsync', robots=3, private={'tick': 0.05, 'auth': True, 'codec': 'compact'})
     assert not node.forward_bytes
+
+
+def genpy_channel_stats(channel, distance, now, malformed):
+    """The reference: /channel/stats built from LinkStats messages and serialised by genpy."""
+    import io
+    from adaptive_autonomy.msg import ChannelStats, LinkStats
+    out = ChannelStats(stamp=stamp(now), malformed=malformed)
+    for (src, dst, topic), s in sorted(channel.stats.items()):
+        dist = distance(src, dst)
+        out.links.append(LinkStats(
+            src=src, dst=dst, topic=topic, offered_msgs=s.offered_msgs, offered_bytes=s.offered_bytes,
+            delivered_msgs=s.delivered_msgs, delivered_bytes=s.delivered_bytes, dropped_msgs=s.dropped_msgs,
+            dropped_bytes=s.dropped_bytes, dropped_loss=s.dropped_loss, dropped_range=s.dropped_range,
+            dropped_queue=s.dropped_queue, dropped_fault=s.dropped_fault, dropped_bad_tag=s.dropped_bad_tag,
+            dropped_unknown_sender=s.dropped_unknown_sender, dropped_replay=s.dropped_replay,
+            dropped_sender_mismatch=s.dropped_sender_mismatch, dropped_undecodable=s.dropped_undecodable,
+            queue_length=s.queued, mean_latency=s.mean_latency, max_latency=s.latency_max, distance=dist,
+            bps=channel.model.bps(dist)))
+    buff = io.BytesIO()
+    out.serialize(buff)
+    return buff.getvalue()
+
+
+def test_the_stats_bytes_are_what_genpy_makes_of_the_same_entries():
+    from swarm_main.nodes.globalsync import channel_stats, channel_stats_bytes
+    from nav_msgs.msg import Odometry
+    ctx, node, msgs = run(robots=3, limit=11)    # no positions yet: every link out of range
+    for k, robot in enumerate(('robot1', 'robot2', 'robot3')):
+        odom = Odometry()
+        odom.pose.pose.position.x = 3.0 * k
+        ctx.deliver('/%s/odom' % robot, odom)
+    for k in range(5):
+        ctx.deliver('/robot1/out/state', relay('robot1', 30.0 + k))
+        ctx.advance(1.0)
+    links = channel_stats(node.channel, node.distance, 21.25, 3).links
+    assert any(ln.delivered_msgs for ln in links) and any(ln.dropped_range for ln in links)
+    assert 3.0 in {ln.distance for ln in links}
+    node.malformed = 3
+    data = channel_stats_bytes(node.channel, node.distance, 21.25, 3)
+    assert data == genpy_channel_stats(node.channel, node.distance, 21.25, 3)

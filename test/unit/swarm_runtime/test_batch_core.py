@@ -1,6 +1,8 @@
 """The batch runner's discrete-event runtime (swarm_runtime.batch), driven with toy node classes:
 exact timer times, delivery order, name resolution, latching, services, shutdown and the exit
 statuses of run_scenario, the bag's record times."""
+import io
+
 import rosbag
 from std_msgs.msg import Float32, Int32, String
 
@@ -214,18 +216,36 @@ def test_forwarded_bytes_reach_subscribers_and_the_bag_as_a_publish_of_them(tmp_
         assert [m.data for _t, m, _s in b.read_messages(topics=['/s'])] == ['abcd']
 
 
-def test_a_message_with_a_header_is_not_forwarded_as_bytes():
+def test_a_header_message_given_as_bytes_gets_the_publishers_seq_as_publish_gives_it(tmp_path):
     from geometry_msgs.msg import PointStamped
-    errors = []
+    heard = []
 
-    class Fwd(object):
+    def point_bytes(x):
+        out = io.BytesIO()
+        msg = PointStamped()
+        msg.header.frame_id = 'odom'
+        msg.point.x = x
+        msg.serialize(out)      # seq 0
+        return out.getvalue()
+
+    class Pub(object):
         def __init__(self, ctx):
-            try:
-                ctx.publisher('/p', PointStamped).publish_serialized(b'')
-            except TypeError as err:
-                errors.append(str(err))
-    run({'f': Fwd}, [('', 'f')])
-    assert errors == ['publish_serialized: geometry_msgs/PointStamped has a header']
+            pub = ctx.publisher('/p', PointStamped)
+            pub.publish_serialized(point_bytes(1.0))
+            msg = PointStamped()
+            msg.header.frame_id = 'odom'
+            msg.point.x = 2.0
+            pub.publish(msg)
+            pub.publish_serialized(point_bytes(3.0))
+
+    class Sub(object):
+        def __init__(self, ctx):
+            ctx.subscribe('/p', PointStamped, lambda m: heard.append((m.header.seq, m.header.frame_id, m.point.x)))
+    bag = str(tmp_path / 'p.bag')
+    run({'p': Pub, 's': Sub}, [('', 's'), ('', 'p')], bag=bag)
+    assert heard == [(1, 'odom', 1.0), (2, 'odom', 2.0), (3, 'odom', 3.0)]
+    with rosbag.Bag(bag) as b:
+        assert [m.header.seq for _t, m, _s in b.read_messages(topics=['/p'])] == [1, 2, 3]
 
 
 def test_services_are_direct_calls_and_a_missing_server_is_unavailable_at_once():

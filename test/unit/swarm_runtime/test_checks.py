@@ -242,3 +242,9 @@ def test_fault_file_and_executor_reject_strings_and_bool(value):
         Executor(value)
     with pytest.raises(ParamError, match="'from' must be a number >= 0"):
         parse_faults({'faults': [{'blackout': 'all', 'from': value}]}, ['BASE', 'robot1'])
+
+
+def test_the_fast_path_for_received_values_gives_the_checks_reasons():
+    from pagerank_trust.validation import _number_reason
+    for value in [0.0, -0.0, 1.5, 1e308, -1e-300, float('nan'), float('inf'), -float('inf'), 5, -5, True, '1.5', None]:
+        assert _number_reason(value) == checks.reason_of(checks.nonnegative, value), value

@@ -156,3 +156,20 @@ def test_batch_runs_publish_one_status_per_node_deterministically(tmp_path):
     for t, n, _, _ in first:
         per_time.setdefault(t, []).append(n)
     assert all(sorted(v) == sorted(names) for v in per_time.values())
+
+
+def test_report_bytes_are_the_diagnostic_array_genpy_serialises():
+    import io
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+    from swarm_runtime.convert import stamp
+    report = {'level': WARN, 'name': '/robot1/trust', 'message': '2 messages dropped since the last report (5 in all)',
+              'hardware_id': 'robot1', 'values': [('dropped', '5'), ('dropped: unknown sender', '5'),
+                                                  ('heard', '0.25'), ('BASE->robot1 bps', '31.4 ü')]}
+    status = DiagnosticStatus(level=report['level'], name=report['name'], message=report['message'],
+                              hardware_id=report['hardware_id'],
+                              values=[KeyValue(key=k, value=v) for k, v in report['values']])
+    out = DiagnosticArray(status=[status])
+    out.header.stamp = stamp(1234.5)
+    buff = io.BytesIO()
+    out.serialize(buff)
+    assert diagnostics.report_bytes(report, 1234, 500000000) == buff.getvalue()

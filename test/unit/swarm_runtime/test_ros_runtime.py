@@ -1,6 +1,7 @@
 """swarm_runtime.ros_runtime.Wiring with a stand-in for rospy: a subscription that never connects is made
 again until it does; one that is not required is not waited for."""
 import pytest
+import rospy
 
 from swarm_runtime import ros_runtime as wiring
 
@@ -24,6 +25,7 @@ class FakeSubscriber:
 
 class FakeRospy:
     Subscriber = FakeSubscriber
+    AnyMsg = rospy.AnyMsg
     logged = []
 
     @staticmethod
@@ -111,4 +113,32 @@ def test_raw_subscription_hands_the_bytes_and_a_forwarding_publisher():
         def publish(self, m):
             sent.append(m)
     wiring._Publisher(RospyPublisher()).publish_serialized(buf.getvalue())
-    assert sent == [msg]
+    assert len(sent) == 1 and isinstance(sent[0], rospy.AnyMsg)
+    out = io.BytesIO()
+    rospy.msg.serialize_message(out, 7, sent[0])   # what rospy's publisher does with it
+    assert out.getvalue()[4:] == buf.getvalue()      # after rospy's length prefix
+
+
+def test_bytes_of_a_header_message_get_rospys_seq():
+    import io
+    from geometry_msgs.msg import PointStamped
+    msg = PointStamped()
+    msg.header.frame_id = 'odom'
+    msg.point.x = 2.5
+    buf = io.BytesIO()
+    msg.serialize(buf)       # seq 0
+    sent = []
+
+    class RospyPublisher(object):
+        data_class = PointStamped
+
+        def publish(self, m):
+            sent.append(m)
+    wiring._Publisher(RospyPublisher()).publish_serialized(buf.getvalue())
+    out = io.BytesIO()
+    rospy.msg.serialize_message(out, 7, sent[0])
+    msg.header.seq = 7
+    expected = io.BytesIO()
+    rospy.msg.serialize_message(expected, 7, msg)
+    assert out.getvalue() == expected.getvalue()
+    assert PointStamped().deserialize(out.getvalue()[4:]).header.seq == 7
