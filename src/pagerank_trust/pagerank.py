@@ -100,15 +100,24 @@ class DistributedPageRank:
         self.table_timeout = (None if table_timeout is None else
                               check('table_timeout', table_timeout, float, low=0.0))
         self._roster = set(agents) | {self_id}
-        self._tables = {}  # sender -> (now received, {agent: share of sender's PageRank})
+        self._tables = {}  # sender -> (now received, {agent: share of sender's PageRank}, their sum)
+        # How many of the kept tables name each agent, as sender or entry: known_agents without
+        # a pass over every table (N tables of N entries in an N-agent swarm, on every update).
+        self._mentions = {}
         self._pagerank = None
 
     def known_agents(self):
         """Every agent we know of: roster, self, senders, and everyone named in any table."""
-        known = set(self._roster) | set(self._tables)
-        for _, table in self._tables.values():
-            known.update(table)
-        return known
+        return self._roster.union(self._mentions)
+
+    def _count(self, sender, table, step):
+        mentions = self._mentions
+        for agent in (sender, *table):
+            n = mentions.get(agent, 0) + step
+            if n:
+                mentions[agent] = n
+            else:
+                del mentions[agent]
 
     @property
     def pagerank(self):
@@ -137,26 +146,31 @@ class DistributedPageRank:
         Our own table is passed in here too. ValueError for negative or non-finite shares.
         """
         checked = {agent: _check_weight(sender, agent, share) for agent, share in table.items()}
-        self._tables[sender] = (float(now), checked)
+        old = self._tables.get(sender)
+        if old is not None:
+            self._count(sender, old[1], -1)
+        self._count(sender, checked, 1)
+        self._tables[sender] = (float(now), checked, float(sum(checked.values())))
 
     def forget_stale(self, now):
         """Drop tables older than table_timeout (no-op when it is None)."""
         if self.table_timeout is None:
             return
-        for sender, (received, _) in list(self._tables.items()):
+        for sender, (received, table, _) in list(self._tables.items()):
             if float(now) - received > self.table_timeout:
                 del self._tables[sender]
+                self._count(sender, table, -1)
 
     def update(self, now):
         """Recompute and return our PageRank: (1 - d)/N + d * sum over tables of their share
         for us, N = number of known agents."""
         self.forget_stale(now)
         n = len(self.known_agents())
-        incoming = sum(table.get(self.self_id, 0.0) for _, table in self._tables.values())
+        incoming = sum(table.get(self.self_id, 0.0) for _, table, _ in self._tables.values())
         self._pagerank = (1.0 - self.d) / n + self.d * incoming
         return self._pagerank
 
     def known_pageranks(self):
         """{sender: its PageRank} as implied by its last table (a table sums to its sender's
         PageRank). Used by the authority check."""
-        return {sender: float(sum(table.values())) for sender, (_, table) in self._tables.items()}
+        return {sender: total for sender, (_, _, total) in self._tables.items()}

@@ -15,7 +15,7 @@ from std_msgs.msg import Float32
 from adaptive_autonomy.msg import IdValArray
 from pagerank_trust.pagerank import DistributedPageRank
 from pagerank_trust.validation import validate_idvals
-from pagerank_trust.convert import idval_array, idval_pairs
+from pagerank_trust.convert import idval_array_bytes, idval_pairs
 from swarm_runtime.nodeutil import DropCounter, agent_set
 from swarm_runtime.options import option
 
@@ -48,4 +48,4 @@ class MyPagerank(object):
         self.pub.publish(Float32(data=pr))
         ranks = self.rank.known_pageranks()
         ranks[self.agent] = pr
-        self.all_pub.publish(idval_array(self.agent, ranks))
+        self.all_pub.publish_serialized(idval_array_bytes(self.agent, ranks))

@@ -18,7 +18,7 @@ from adaptive_autonomy.msg import IdVal, IdValArray, StateRelay
 from pagerank_trust.battery import BatteryRewards
 from pagerank_trust.trust_table import TrustTable
 from pagerank_trust.validation import validate_idvals
-from pagerank_trust.convert import idval_array, idval_pairs
+from pagerank_trust.convert import idval_array_bytes, idval_pairs
 from swarm_runtime import checks
 from swarm_runtime.options import option
 from swarm_runtime.nodeutil import DropCounter, agent_set
@@ -67,4 +67,4 @@ class Trust(object):
         if self.reward_pub is not None:
             for agent, value in self.battery.rewards().items():
                 self.reward_pub.publish(IdVal(id=agent, value=value))
-        self.pub.publish(idval_array(self.agent, self.table.table(now)))
+        self.pub.publish_serialized(idval_array_bytes(self.agent, self.table.table(now)))

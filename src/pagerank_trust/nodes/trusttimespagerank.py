@@ -12,7 +12,7 @@ from std_msgs.msg import Float32
 
 from adaptive_autonomy.msg import IdValArray
 from pagerank_trust.pagerank import DistributedPageRank
-from pagerank_trust.convert import idval_array, idval_pairs
+from pagerank_trust.convert import idval_array_bytes, idval_pairs
 from swarm_runtime.nodeutil import agent_set
 
 
@@ -32,4 +32,4 @@ class TrustTimesPagerank(object):
 
     def on_trust(self, msg):
         shares = self.rank.outgoing(dict(idval_pairs(msg)), self.own_pr)
-        self.pub.publish(idval_array(self.agent, shares))
+        self.pub.publish_serialized(idval_array_bytes(self.agent, shares))

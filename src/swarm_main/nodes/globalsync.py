@@ -408,13 +408,23 @@ class GlobalSync(object):
 
     def diagnostics(self, _now):
         """For swarm_runtime.diagnostics: bad messages and full-queue drops (loss and range drops
-        are the channel model, not a fault of the node), every link's rate and backlog."""
+        are the channel model, not a fault of the node), every link's rate and backlog; in a
+        swarm above ~stats_all_links_up_to agents (N^2 links) the links' count, how many have a
+        backlog, the total and the largest (with its link) instead."""
         backlog, queue_drops = {}, 0
         for (src, dst, _topic), s in self.channel.stats.items():
             backlog[(src, dst)] = backlog.get((src, dst), 0) + s.queued
             queue_drops += s.dropped_queue
         values = {}
-        for (src, dst), queued in sorted(backlog.items()):
-            values['%s->%s bps' % (src, dst)] = float(self.channel.model.bps(self.distance(src, dst)))
-            values['%s->%s backlog' % (src, dst)] = queued
+        if self.stats_sent is None:
+            for (src, dst), queued in sorted(backlog.items()):
+                values['%s->%s bps' % (src, dst)] = float(self.channel.model.bps(self.distance(src, dst)))
+                values['%s->%s backlog' % (src, dst)] = queued
+        else:
+            worst = max(sorted(backlog.items()), key=lambda kv: kv[1], default=(None, 0))
+            values['links'] = len(backlog)
+            values['links with a backlog'] = sum(1 for q in backlog.values() if q)
+            values['backlog'] = sum(backlog.values())
+            values['largest backlog'] = worst[1]
+            values['largest backlog link'] = '%s->%s' % worst[0] if worst[1] else '-'
         return {'drops': {'malformed': self.malformed, 'queue full': queue_drops}, 'values': values}

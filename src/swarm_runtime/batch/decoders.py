@@ -1,8 +1,9 @@
-"""Faster decoders of the batch runner's most frequent deliveries: the thesis's relayed messages.
+"""Faster decoders of the batch runner's most frequent deliveries: the thesis's relayed messages
+(state, state stamps, trust and PageRank tables).
 
 genpy's generated ``deserialize`` first builds a message full of default objects (a genpy.Time
-and two Points, one IdStamp with its Time per entry of an array) and then overwrites them; for
-these two types that is two thirds of the time (IdValArray, without times, gains nothing).
+and two Points, one IdStamp with its Time or one IdVal per entry of an array) and then
+overwrites them: half to two thirds of the time for these three types.
 These functions build each object once, with ``object.__new__`` and the same field values, in
 the same order, with the same string decoding and the same ``canon()`` of the top-level stamp:
 the message equals genpy's (test_batch_decoders checks them against genpy on random messages).
@@ -17,7 +18,7 @@ import struct
 import genpy
 from geometry_msgs.msg import Point
 
-from adaptive_autonomy.msg import IdStamp, IdStampArray, StateRelay
+from adaptive_autonomy.msg import IdStamp, IdStampArray, IdVal, IdValArray, StateRelay
 from swarm_runtime.rosbytes import RELAY_TAIL, STAMP, U32
 
 _new = object.__new__
@@ -25,6 +26,7 @@ _Time = genpy.Time
 _U32 = U32.unpack_from
 _STAMP = STAMP.unpack_from
 _RELAY_TAIL = RELAY_TAIL.unpack_from
+_FLOAT32 = struct.Struct('<f').unpack_from
 _ROSMSG = codecs.lookup_error('rosmsg')   # genpy's handler: names the type of a bad string
 
 
@@ -63,6 +65,26 @@ def idstamp_array(data):
         raise genpy.DeserializationError(e)
 
 
+def idval_array(data):
+    _ROSMSG.msg_type = IdValArray._type
+    try:
+        msg = _new(IdValArray)
+        msg.id, end = _string(data, 0)
+        (count,) = _U32(data, end)
+        end += 4
+        items = []
+        for _ in range(count):
+            item = _new(IdVal)
+            item.id, end = _string(data, end)
+            (item.value,) = _FLOAT32(data, end)
+            end += 4
+            items.append(item)
+        msg.data = items
+        return msg
+    except struct.error as e:
+        raise genpy.DeserializationError(e)
+
+
 def state_relay(data):
     _ROSMSG.msg_type = StateRelay._type
     try:
@@ -79,4 +101,4 @@ def state_relay(data):
         raise genpy.DeserializationError(e)
 
 
-DECODERS = {IdStampArray: idstamp_array, StateRelay: state_relay}
+DECODERS = {IdStampArray: idstamp_array, IdValArray: idval_array, StateRelay: state_relay}

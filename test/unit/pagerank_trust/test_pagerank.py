@@ -244,3 +244,25 @@ def test_stale_table_of_a_silent_agent_inflates_ranks_unless_forgotten():
     # the ranks no longer sum to 1 (what a Test 2 run showed before table_timeout).
     assert _run_with_silent_agent(None) > 1.05
     assert _run_with_silent_agent(10.0) <= 1.0 + 1e-9
+
+
+def test_known_agents_and_pageranks_follow_every_receive_and_forget():
+    # the counted mentions against a pass over the kept tables, after each step
+    import random
+    rng = random.Random(11)
+    rank = DistributedPageRank('robot1', agents=['BASE'], table_timeout=5.0)
+    names = ['BASE', 'robot1', 'robot2', 'robot3', 'robot4', 'robot5']
+    now = 0.0
+    for _ in range(400):
+        now += rng.uniform(0.0, 1.5)
+        if rng.random() < 0.7:
+            sender = rng.choice(names)
+            rank.receive(sender, {a: rng.uniform(0.0, 0.3) for a in rng.sample(names, rng.randint(0, 4))}, now)
+        else:
+            rank.update(now)
+        tables = rank._tables
+        expected = {'BASE', 'robot1'} | set(tables)
+        for _, table, _ in tables.values():
+            expected |= set(table)
+        assert rank.known_agents() == expected
+        assert rank.known_pageranks() == {s: float(sum(t.values())) for s, (_, t, _) in tables.items()}

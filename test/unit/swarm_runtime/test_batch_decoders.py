@@ -7,7 +7,7 @@ import pytest
 from geometry_msgs.msg import Point
 from hypothesis import given, settings, strategies as st
 
-from adaptive_autonomy.msg import IdStamp, IdStampArray, StateRelay
+from adaptive_autonomy.msg import IdStamp, IdStampArray, IdVal, IdValArray, StateRelay
 from swarm_runtime.batch import decoders
 from swarm_runtime.batch.core import decode
 
@@ -47,6 +47,10 @@ idstamp_arrays = st.builds(
                                              data=[IdStamp(id=i, stamp=t) for i, t in data]),
     names, times(), st.lists(st.tuples(names, times()), max_size=70))
 
+idval_arrays = st.builds(
+    lambda owner, data: IdValArray(id=owner, data=[IdVal(id=i, value=v) for i, v in data]),
+    names, st.lists(st.tuples(names, st.floats(width=32)), max_size=70))
+
 state_relays = st.builds(
     lambda sender, id_, stamp, battery, pos, dest, task: StateRelay(
         sender=sender, id=id_, stamp=stamp, battery=battery, pos=Point(*pos), destination=Point(*dest), task=task),
@@ -60,6 +64,18 @@ def test_idstamp_arrays_decode_as_genpy_decodes_them(msg):
     data = serialise(msg)
     same(decoders.idstamp_array(data), IdStampArray().deserialize(data))
     same(decode(IdStampArray, data), IdStampArray().deserialize(data))
+
+
+@SETTINGS
+@given(idval_arrays)
+def test_idval_arrays_decode_as_genpy_decodes_them(msg):
+    data = serialise(msg)
+    reference = IdValArray().deserialize(data)
+    decoded = decoders.idval_array(data)
+    # NaN != NaN: compare what they serialise to and the ids, then the messages without NaNs
+    assert serialise(decoded) == serialise(reference) and [e.id for e in decoded.data] == [e.id for e in reference.data]
+    if not any(e.value != e.value for e in reference.data):
+        same(decoded, reference)
 
 
 @SETTINGS
@@ -79,6 +95,7 @@ def test_the_top_level_stamp_is_made_canonical_as_genpy_makes_it():
 @pytest.mark.parametrize('cls, msg', [
     (IdStampArray, IdStampArray(sender='robot1', data=[IdStamp(id='robot2'), IdStamp(id='BASE')])),
     (StateRelay, StateRelay(sender='robot1', id='robot2', task=3)),
+    (IdValArray, IdValArray(id='robot1', data=[IdVal(id='robot2', value=0.5), IdVal(id='BASE', value=0.25)])),
 ])
 def test_a_truncated_message_is_a_deserialization_error_as_in_genpy(cls, msg):
     data = serialise(msg)

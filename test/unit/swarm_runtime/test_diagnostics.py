@@ -124,6 +124,21 @@ def test_globalsync_reports_links_and_malformed():
     assert v['robot1->robot2 bps'] == 'inf'
 
 
+def test_globalsync_in_a_large_swarm_reports_the_links_in_sum():
+    from adaptive_autonomy.msg import StateRelay
+    ctx, node = diag_node('globalsync', params={'/globalsync/stats_all_links_up_to': 2})   # 4 agents > 2
+    ctx.deliver('/robot1/out/state', StateRelay(id='robot1'))
+    ctx.advance(DIAG['/scenario/diagnostics/period'])
+    v = values(statuses(ctx)[-1])
+    assert not any('->' in key for key in v)
+    assert (v['links'], v['links with a backlog'], v['backlog'], v['largest backlog'], v['largest backlog link']) \
+        == ('3', '0', '0', '0', '-')
+    node.channel.stats[('robot1', 'robot2', 'state')].queued = 4    # as a full link would have it
+    ctx.advance(DIAG['/scenario/diagnostics/period'])
+    v = values(statuses(ctx)[-1])
+    assert (v['links with a backlog'], v['backlog'], v['largest backlog link']) == ('1', '4', 'robot1->robot2')
+
+
 def test_no_diagnostics_without_the_parameters():
     ctx, node = make('trust')
     diagnostics.attach(ctx)
