@@ -25,6 +25,8 @@ def _norm(v):
 def formation_force(own_pos, neighbour_positions, d0, gain, max_range=None):
     """Summed cubic potential-field force on the robot at `own_pos`, as a tuple."""
     own = [float(c) for c in own_pos]
+    if len(own) == 3 and all(len(n) == 3 for n in neighbour_positions):
+        return _force_3d(own, neighbour_positions, d0, gain, max_range)
     force = [0.0] * len(own)
     for neighbour in neighbour_positions:
         if len(neighbour) != len(own):
@@ -38,6 +40,23 @@ def formation_force(own_pos, neighbour_positions, d0, gain, max_range=None):
         for i, c in enumerate(offset):
             force[i] += pull * (c / distance)
     return tuple(force)
+
+
+def _force_3d(own, neighbour_positions, d0, gain, max_range):
+    # formation_force's arithmetic, unrolled for three coordinates (every robot, every tick,
+    # every neighbour: the same operations in the same order, so the same bits)
+    ox, oy, oz = own
+    fx = fy = fz = 0.0
+    for x, y, z in neighbour_positions:
+        dx, dy, dz = float(x) - ox, float(y) - oy, float(z) - oz
+        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if distance == 0.0 or (max_range is not None and distance > max_range):
+            continue
+        pull = gain * (distance - d0) ** 3
+        fx += pull * (dx / distance)
+        fy += pull * (dy / distance)
+        fz += pull * (dz / distance)
+    return (fx, fy, fz)
 
 
 def formation_goal(own_pos, neighbour_positions, d0, gain, max_step, max_range=None):

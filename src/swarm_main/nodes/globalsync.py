@@ -107,19 +107,27 @@ def _link_names(key):
     return out
 
 
+def _first(item):
+    return item[0]
+
+
 def channel_stats_bytes(channel, distance, now, malformed, stats_sent=None):
     """The serialised ChannelStats message of ``channel`` (model.Channel or modem.ModemChannel)
     at ``now``; ``stats_sent``: None = every entry, else {key: counters last published}
     (changed entries only, updated here)."""
     parts = [None]
     bps = channel.model.bps
-    for key, s in sorted(channel.stats.items()):
-        if stats_sent is not None:
+    entries = channel.stats.items()
+    if stats_sent is not None:
+        changed = []
+        for key, s in entries:
             # Every event moves one of these (offer, start, drop, delivery).
             mark = (s.offered_msgs, s.delivered_msgs, s.dropped_msgs, s.queued)
-            if stats_sent.get(key) == mark:
-                continue
-            stats_sent[key] = mark
+            if stats_sent.get(key) != mark:
+                stats_sent[key] = mark
+                changed.append((key, s))
+        entries = changed
+    for key, s in sorted(entries, key=_first):
         dist = distance(key[0], key[1])
         parts.append(_link_names(key))
         parts.append(_LINK_NUMBERS.pack(
