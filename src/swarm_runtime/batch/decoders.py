@@ -43,62 +43,70 @@ def _time(data, end):
     return t
 
 
+def _float32(data, end):
+    return _FLOAT32(data, end)[0]
+
+
+def _entries(data, end, cls, field, read, size):
+    """The array at ``end`` of entries ``cls`` (IdStamp, IdVal): an id, then ``field`` read by
+    ``read`` from ``size`` bytes. Returns (entries, the end of the array)."""
+    (count,) = _U32(data, end)
+    end += 4
+    items = []
+    for _ in range(count):
+        item = _new(cls)
+        item.id, end = _string(data, end)
+        setattr(item, field, read(data, end))
+        end += size
+        items.append(item)
+    return items, end
+
+
+def _decoder(cls):
+    """A decoder of ``cls`` from a function of the bytes: genpy's string-error handler names
+    the type, a truncated buffer is a DeserializationError, as in genpy's own."""
+    def wrap(read):
+        def decode(data):
+            _ROSMSG.msg_type = cls._type
+            try:
+                return read(data)
+            except struct.error as e:
+                raise genpy.DeserializationError(e)
+        decode.__name__ = read.__name__
+        return decode
+    return wrap
+
+
+@_decoder(IdStampArray)
 def idstamp_array(data):
-    _ROSMSG.msg_type = IdStampArray._type
-    try:
-        msg = _new(IdStampArray)
-        msg.sender, end = _string(data, 0)
-        stamp = _time(data, end)
-        (count,) = _U32(data, end + 8)
-        end += 12
-        items = []
-        for _ in range(count):
-            item = _new(IdStamp)
-            item.id, end = _string(data, end)
-            item.stamp = _time(data, end)
-            end += 8
-            items.append(item)
-        stamp.canon()
-        msg.stamp, msg.data = stamp, items
-        return msg
-    except struct.error as e:
-        raise genpy.DeserializationError(e)
+    msg = _new(IdStampArray)
+    msg.sender, end = _string(data, 0)
+    stamp = _time(data, end)
+    msg.data, end = _entries(data, end + 8, IdStamp, 'stamp', _time, 8)
+    stamp.canon()
+    msg.stamp = stamp
+    return msg
 
 
+@_decoder(IdValArray)
 def idval_array(data):
-    _ROSMSG.msg_type = IdValArray._type
-    try:
-        msg = _new(IdValArray)
-        msg.id, end = _string(data, 0)
-        (count,) = _U32(data, end)
-        end += 4
-        items = []
-        for _ in range(count):
-            item = _new(IdVal)
-            item.id, end = _string(data, end)
-            (item.value,) = _FLOAT32(data, end)
-            end += 4
-            items.append(item)
-        msg.data = items
-        return msg
-    except struct.error as e:
-        raise genpy.DeserializationError(e)
+    msg = _new(IdValArray)
+    msg.id, end = _string(data, 0)
+    msg.data, end = _entries(data, end, IdVal, 'value', _float32, 4)
+    return msg
 
 
+@_decoder(StateRelay)
 def state_relay(data):
-    _ROSMSG.msg_type = StateRelay._type
-    try:
-        msg = _new(StateRelay)
-        msg.sender, end = _string(data, 0)
-        msg.id, end = _string(data, end)
-        stamp, pos, destination = _new(_Time), _new(Point), _new(Point)
-        (stamp.secs, stamp.nsecs, msg.battery, pos.x, pos.y, pos.z, destination.x, destination.y,
-         destination.z, msg.task) = _RELAY_TAIL(data, end)
-        stamp.canon()
-        msg.stamp, msg.pos, msg.destination = stamp, pos, destination
-        return msg
-    except struct.error as e:
-        raise genpy.DeserializationError(e)
+    msg = _new(StateRelay)
+    msg.sender, end = _string(data, 0)
+    msg.id, end = _string(data, end)
+    stamp, pos, destination = _new(_Time), _new(Point), _new(Point)
+    (stamp.secs, stamp.nsecs, msg.battery, pos.x, pos.y, pos.z, destination.x, destination.y,
+     destination.z, msg.task) = _RELAY_TAIL(data, end)
+    stamp.canon()
+    msg.stamp, msg.pos, msg.destination = stamp, pos, destination
+    return msg
 
 
 DECODERS = {IdStampArray: idstamp_array, IdValArray: idval_array, StateRelay: state_relay}
