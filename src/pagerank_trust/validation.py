@@ -32,15 +32,14 @@ def _check_common(sender, pairs, known_agents, max_len):
     if len(pairs) > max_len:
         return TOO_MANY
     seen = set()
-    add = seen.add
     for agent, _ in pairs:
-        if not (isinstance(agent, str) and agent):    # checks.is_agent_id, inline: every entry
+        if not checks.is_agent_id(agent):
             return EMPTY_ID
         if known_agents is not None and agent not in known_agents:
             return UNKNOWN_ID
         if agent in seen:
             return DUPLICATE_ID
-        add(agent)
+        seen.add(agent)
     return ''
 
 

@@ -13,43 +13,15 @@ import math
 from swarm_runtime.params import check
 
 
-def _norm(v):
-    # sqrt of the squares summed left to right: what numpy.linalg.norm gives for a short vector,
-    # bit for bit (test_formation checks it), at a tenth of the cost of small numpy arrays
-    total = 0.0
-    for c in v:
-        total += c * c
-    return math.sqrt(total)
-
-
 def formation_force(own_pos, neighbour_positions, d0, gain, max_range=None):
-    """Summed cubic potential-field force on the robot at `own_pos`, as a tuple."""
-    own = [float(c) for c in own_pos]
-    if len(own) == 3 and all(len(n) == 3 for n in neighbour_positions):
-        return _force_3d(own, neighbour_positions, d0, gain, max_range)
-    force = [0.0] * len(own)
-    for neighbour in neighbour_positions:
-        if len(neighbour) != len(own):
-            raise ValueError('formation_force: neighbour %r has not the %d coordinates of %r'
-                             % (neighbour, len(own), own_pos))
-        offset = [float(n) - o for n, o in zip(neighbour, own)]
-        distance = _norm(offset)
-        if distance == 0.0 or (max_range is not None and distance > max_range):
-            continue
-        pull = gain * (distance - d0) ** 3
-        for i, c in enumerate(offset):
-            force[i] += pull * (c / distance)
-    return tuple(force)
-
-
-def _force_3d(own, neighbour_positions, d0, gain, max_range):
-    # formation_force's arithmetic, unrolled for three coordinates (every robot, every tick,
-    # every neighbour: the same operations in the same order, so the same bits)
-    ox, oy, oz = own
+    """Summed cubic potential-field force on the robot at `own_pos` (x, y, z), as a tuple.
+    ValueError for a position without three coordinates."""
+    ox, oy, oz = _xyz(own_pos)
     fx = fy = fz = 0.0
-    for x, y, z in neighbour_positions:
-        dx, dy, dz = float(x) - ox, float(y) - oy, float(z) - oz
-        distance = math.sqrt(dx * dx + dy * dy + dz * dz)
+    for neighbour in neighbour_positions:
+        x, y, z = _xyz(neighbour)
+        dx, dy, dz = x - ox, y - oy, z - oz
+        distance = _norm(dx, dy, dz)
         if distance == 0.0 or (max_range is not None and distance > max_range):
             continue
         pull = gain * (distance - d0) ** 3
@@ -57,6 +29,18 @@ def _force_3d(own, neighbour_positions, d0, gain, max_range):
         fy += pull * (dy / distance)
         fz += pull * (dz / distance)
     return (fx, fy, fz)
+
+
+def _xyz(position):
+    if len(position) != 3:
+        raise ValueError('formation: position %r has not the 3 coordinates (x, y, z)' % (position,))
+    return float(position[0]), float(position[1]), float(position[2])
+
+
+def _norm(x, y, z):
+    # what numpy.linalg.norm gives for a 3-vector, bit for bit (test_formation checks it), at a
+    # tenth of the cost of small numpy arrays (every robot, every tick, every neighbour)
+    return math.sqrt(x * x + y * y + z * z)
 
 
 def formation_goal(own_pos, neighbour_positions, d0, gain, max_step, max_range=None):
@@ -67,8 +51,8 @@ def formation_goal(own_pos, neighbour_positions, d0, gain, max_step, max_range=N
     if max_range is not None:
         max_range = check('max_range', max_range, float, low=0.0, low_open=True, allow_inf=True)
     force = formation_force(own_pos, neighbour_positions, d0, gain, max_range)
-    length = _norm(force)
+    length = _norm(*force)
     if length > max_step:
         scale = max_step / length
         force = [c * scale for c in force]
-    return tuple(float(p) + c for p, c in zip(own_pos, force))
+    return tuple(p + c for p, c in zip(_xyz(own_pos), force))

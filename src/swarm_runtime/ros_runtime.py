@@ -34,7 +34,6 @@ each other), on wall time (sim time has not started), and gives up loudly after
 """
 import functools
 import os
-import struct
 import sys
 import threading
 import time
@@ -48,8 +47,7 @@ from swarm_runtime import diagnostics
 from swarm_runtime import node_table
 from swarm_runtime.params import ParamError
 from swarm_runtime.contract import MISSING, NodeContext, ServiceUnavailable, config_keys, unread_params
-
-_SEQ = struct.Struct('<I')
+from swarm_runtime.rosbytes import with_seq
 
 
 class Wiring(object):
@@ -159,8 +157,15 @@ class _HeaderBytes(rospy.AnyMsg):
         self.header = _Seq()
 
     def serialize(self, buff):
-        buff.write(_SEQ.pack(self.header.seq))
-        buff.write(memoryview(self._buff)[4:])
+        buff.write(with_seq(self._buff, self.header.seq))
+
+
+def raw_message(data, has_header):
+    """Serialised bytes as a message a rospy publisher of their type sends as they are (rospy
+    matches an AnyMsg to every publisher's type); with a header, rospy sets its seq in them."""
+    msg = _HeaderBytes() if has_header else rospy.AnyMsg()
+    msg._buff = data
+    return msg
 
 
 class _Publisher(object):
@@ -174,9 +179,7 @@ class _Publisher(object):
     def publish_serialized(self, data):
         """The bytes go out as they are, in a rospy.AnyMsg (rospy's way to forward a message
         without (de)serialising it); rospy sets a header's seq in them as in any message."""
-        msg = _HeaderBytes() if self.pub.data_class._has_header else rospy.AnyMsg()
-        msg._buff = data
-        self.publish(msg)
+        self.publish(raw_message(data, self.pub.data_class._has_header))
 
     def publish(self, msg):
         try:

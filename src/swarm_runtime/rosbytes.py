@@ -16,3 +16,9 @@ def string(value):
     data = value.encode('utf-8')
     return U32.pack(len(data)) + data
 
+
+def with_seq(data, seq):
+    """The bytes of a message with a header, its header.seq (the first 4 bytes) set to ``seq``,
+    as a publisher sets it on every message it sends."""
+    return U32.pack(seq) + data[4:]
+

@@ -50,6 +50,7 @@ Wire format (swarm_main.channel.wire): ~codec (ros | compact | ltcodecs: WHOI's 
 """
 import functools
 import importlib
+import operator
 import os
 import struct
 
@@ -98,6 +99,7 @@ _UINT64 = struct.Struct('<Q')
 
 
 _LINK_NAMES = {}   # (src, dst, topic) -> its three strings as a LinkStats entry starts
+_KEY = operator.itemgetter(0)
 
 
 def _link_names(key):
@@ -107,14 +109,10 @@ def _link_names(key):
     return out
 
 
-def _first(item):
-    return item[0]
-
-
 def channel_stats_bytes(channel, distance, now, malformed, stats_sent=None):
     """The serialised ChannelStats message of ``channel`` (model.Channel or modem.ModemChannel)
     at ``now``; ``stats_sent``: None = every entry, else {key: counters last published}
-    (changed entries only, updated here)."""
+    (changed entries only, updated here). Shared with the channel server."""
     parts = [None]
     bps = channel.model.bps
     entries = channel.stats.items()
@@ -127,7 +125,7 @@ def channel_stats_bytes(channel, distance, now, malformed, stats_sent=None):
                 stats_sent[key] = mark
                 changed.append((key, s))
         entries = changed
-    for key, s in sorted(entries, key=_first):
+    for key, s in sorted(entries, key=_KEY):
         dist = distance(key[0], key[1])
         parts.append(_link_names(key))
         parts.append(_LINK_NUMBERS.pack(
@@ -139,11 +137,6 @@ def channel_stats_bytes(channel, distance, now, malformed, stats_sent=None):
     parts[0] = _STAMP_COUNT.pack(t.secs, t.nsecs, (len(parts) - 1) // 2)
     parts.append(_UINT64.pack(malformed))
     return b''.join(parts)
-
-
-def channel_stats(channel, distance, now, malformed, stats_sent=None):
-    """channel_stats_bytes as a ChannelStats message (for a rospy publisher)."""
-    return ChannelStats().deserialize(channel_stats_bytes(channel, distance, now, malformed, stats_sent))
 
 
 def modem_stats(channel, distance, now):

@@ -28,15 +28,14 @@ Nothing here reads the wall clock: the recorded bag depends only on the run's ar
 import heapq
 import io
 import os
-import struct
 import sys
 from collections import deque
 
 from swarm_runtime.batch.decoders import DECODERS as _DECODERS
 from swarm_runtime.contract import NodeContext, ServiceUnavailable
+from swarm_runtime.rosbytes import with_seq
 
 _BytesIO = io.BytesIO
-_SEQ = struct.Struct('<I')
 
 # rosgraph_msgs/Log levels
 DEBUG, INFO, WARN, ERROR, FATAL = 1, 2, 4, 8, 16
@@ -154,7 +153,7 @@ class Publisher(object):
         set as publish sets it."""
         if self.header:
             self.seq += 1
-            data = _SEQ.pack(self.seq) + data[4:]
+            data = with_seq(data, self.seq)
         self._send(self.msg_class, data)
 
     def _send(self, cls, data):

@@ -154,13 +154,15 @@ class RosSide(object):
         self.summary = rospy.Publisher('/channel/server', String, queue_size=1, latch=True)
 
     def tick(self, now, sim):
-        from swarm_main.nodes.globalsync import channel_stats, modem_stats
+        from swarm_main.nodes.globalsync import channel_stats_bytes, modem_stats
+        from swarm_runtime.ros_runtime import raw_message
         core = self.server.core
         if sim:
             self.clock.publish(self.Clock(clock=self.rospy.Time.from_sec(now)))
         if now + 1e-9 >= self.next:
             self.next += self.period
-            self.stats.publish(channel_stats(core.channel, core.distance, now, sum(self.server.dropped.values())))
+            data = channel_stats_bytes(core.channel, core.distance, now, sum(self.server.dropped.values()))
+            self.stats.publish(raw_message(data, False))
             if self.modem is not None:
                 self.modem.publish(modem_stats(core.channel, core.distance, now))
             self.summary.publish(self.String(data=yaml.safe_dump(self.server.summary(), default_flow_style=True)))

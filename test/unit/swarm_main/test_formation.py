@@ -94,9 +94,8 @@ def test_the_same_goal_as_numpy_to_the_last_bit():
     rng = random.Random(7)
     for _ in range(3000):
         scale = 10 ** rng.uniform(-2, 3)
-        dims = rng.choice([3, 3, 3, 2])    # the unrolled 3-D path and the general one
-        own = tuple(rng.uniform(-scale, scale) for _ in range(dims))
-        others = [tuple(rng.uniform(-scale, scale) for _ in range(dims)) for _ in range(rng.randint(0, 12))]
+        own = tuple(rng.uniform(-scale, scale) for _ in range(3))
+        others = [tuple(rng.uniform(-scale, scale) for _ in range(3)) for _ in range(rng.randint(0, 12))]
         d0, gain, step = rng.uniform(0.5, 30), rng.uniform(0, 0.2), rng.uniform(0.1, 5)
         max_range = rng.choice([None, rng.uniform(1, 2 * scale)])
         assert formation_goal(own, others, d0, gain, step, max_range) == numpy_goal(own, others, d0, gain, step,

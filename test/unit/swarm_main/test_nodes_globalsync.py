@@ -118,7 +118,8 @@ def genpy_channel_stats(channel, distance, now, malformed):
 
 
 def test_the_stats_bytes_are_what_genpy_makes_of_the_same_entries():
-    from swarm_main.nodes.globalsync import channel_stats, channel_stats_bytes
+    from adaptive_autonomy.msg import ChannelStats
+    from swarm_main.nodes.globalsync import channel_stats_bytes
     from nav_msgs.msg import Odometry
     ctx, node, msgs = run(robots=3, limit=11)    # no positions yet: every link out of range
     for k, robot in enumerate(('robot1', 'robot2', 'robot3')):
@@ -128,7 +129,7 @@ def test_the_stats_bytes_are_what_genpy_makes_of_the_same_entries():
     for k in range(5):
         ctx.deliver('/robot1/out/state', relay('robot1', 30.0 + k))
         ctx.advance(1.0)
-    links = channel_stats(node.channel, node.distance, 21.25, 3).links
+    links = ChannelStats().deserialize(channel_stats_bytes(node.channel, node.distance, 21.25, 3)).links
     assert any(ln.delivered_msgs for ln in links) and any(ln.dropped_range for ln in links)
     assert 3.0 in {ln.distance for ln in links}
     node.malformed = 3
